@@ -1,0 +1,43 @@
+# DemoBot primary config. Every plug-in kind is a config group of the same name (conf/<kind>/);
+# the task is chosen on the command line: `python -m demobot +task=sync [ablation=no_reset]`.
+defaults:
+  - sim: auto
+  - actuator: ideal_pd
+  - reset: success_gated
+  - reward_term: [reach, grasp, goal, reach_bonus, lift_bonus, goal_bonus]
+  - curriculum: [goal_threshold, pre_grasp]
+  - pose_refiner: none
+  - arm_ik: dls
+  - segmenter: keyframe
+  - ablation: none
+  - _self_
+
+stage: scene          # which stage runs (demobot/stages/__init__.py: STAGES)
+seed: 0
+device: auto          # auto = cuda if available, else cpu
+
+# What `ablation=` files switch (conf/ablation/); the full method has all of them on.
+method:
+  motion_prior: true     # no_prior: RL from scratch around the home pose
+  residual_clip: 0.25    # rad; no_clip: null
+  temporal_segments: true  # no_segment: one monolithic trajectory indexed by global time
+
+scene_check:          # stage `scene`: build the task's scene, hold the home pose, log rewards and contacts
+  num_worlds: 8
+  steps: 50           # control steps
+  decimation: 4       # physics substeps per control step
+
+plugins:
+  modules: []         # extra modules to import, e.g. [plugins.upright] for the example in plugins/
+  paths: ["${hydra:runtime.cwd}"]  # put on sys.path first, so a project folder like plugins/ imports
+
+hydra:
+  job:
+    chdir: false
+  run:
+    dir: outputs/${oc.select:task.task_name,no_task}/${hydra:runtime.choices.ablation}/seed${seed}/${now:%Y%m%d-%H%M%S}
+  sweep:
+    dir: outputs/multirun/${now:%Y%m%d-%H%M%S}
+    subdir: ${oc.select:task.task_name,no_task}/${hydra:runtime.choices.ablation}/seed${seed}
+  searchpath:
+    - file://plugins/conf

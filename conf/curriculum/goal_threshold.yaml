@@ -1,0 +1,8 @@
+# Anneal delta_goal from coarse to millimetre level as the success rate rises (sec. 3.2).
+# One of a list of configs selected from this group: its content sits under its own name.
+goal_threshold:
+  name: goal_threshold
+  start: 0.05
+  end: 0.002
+  factor: 0.8
+  promote_at: 0.8

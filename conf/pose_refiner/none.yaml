@@ -1,0 +1,2 @@
+# No task-aware refinement: the object estimator's poses are used as they are.
+name: none

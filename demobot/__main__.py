@@ -1,0 +1,3 @@
+from demobot.app import main
+
+main()

@@ -1,0 +1,1 @@
+"""Joint actuator models (registry ``actuator``): PD position control turned into motor torques."""

@@ -1,0 +1,1 @@
+"""Curricula (registry ``curriculum``): goal-threshold annealing and the pre-grasp hand freeze."""

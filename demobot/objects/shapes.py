@@ -1,0 +1,125 @@
+"""Parametric task objects as convex pieces (for collision) plus one visual mesh and keypoints.
+
+MuJoCo collides a mesh through its convex hull, so a base with a hole is built from convex prisms
+around the hole. Keypoints follow the report (sec. 4.2): three points on the principal axis of an
+axis-symmetric object, otherwise the corners of its bounding box. Object frame: origin at the centre
+of the bottom face, z up along the object's axis.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import trimesh
+
+from demobot.errors import ConfigError
+
+
+@dataclass
+class ObjectAsset:
+    name: str
+    pieces: list[trimesh.Trimesh]  # convex collision pieces, object frame, metres
+    keypoints: np.ndarray  # [K, 3] in the object frame
+    axis_symmetric: bool
+    density: float = 500.0  # kg/m^3 (PLA prints at ~20 % infill weigh about this)
+    params: dict = field(default_factory=dict)
+
+    @property
+    def visual(self) -> trimesh.Trimesh:
+        return trimesh.util.concatenate(self.pieces)
+
+    @property
+    def bottom(self) -> float:
+        return float(min(p.bounds[0, 2] for p in self.pieces))
+
+
+def _axis_keypoints(length: float) -> np.ndarray:
+    return np.array([[0.0, 0.0, 0.0], [0.0, 0.0, length / 2], [0.0, 0.0, length]])
+
+
+def _box_corners(size) -> np.ndarray:
+    sx, sy, sz = (s / 2 for s in size)
+    return np.array([[x, y, z + sz] for x in (-sx, sx) for y in (-sy, sy) for z in (-sz, sz)])
+
+
+def _cylinder(radius: float, length: float, sections: int = 24) -> trimesh.Trimesh:
+    m = trimesh.creation.cylinder(radius=radius, height=length, sections=sections)
+    m.apply_translation([0, 0, length / 2])
+    return m
+
+
+def peg(name: str, radius: float = 0.012, length: float = 0.10, **kw) -> ObjectAsset:
+    _positive(name, radius=radius, length=length)
+    return ObjectAsset(name, [_cylinder(radius, length)], _axis_keypoints(length), True, **kw)
+
+
+def handle(name: str, radius: float = 0.012, length: float = 0.10, grip_size=(0.10, 0.03, 0.03), **kw) -> ObjectAsset:
+    """A peg-like shaft (inserted end at z=0) with a cross bar on top that a hand can hold."""
+    _positive(name, radius=radius, length=length)
+    grip = trimesh.creation.box(extents=grip_size)
+    grip.apply_translation([0, 0, length + grip_size[2] / 2])
+    return ObjectAsset(name, [_cylinder(radius, length), grip], _axis_keypoints(length + grip_size[2]), True, **kw)
+
+
+def base_with_hole(
+    name: str, size=(0.08, 0.08, 0.05), peg_radius: float = 0.012, clearance: float = 0.001,
+    hole_depth: float = 0.04, sectors: int = 16, **kw,
+) -> ObjectAsset:
+    """A block with a blind round hole of radius ``peg_radius + clearance`` in the top face.
+
+    The hole wall is ``sectors`` convex prisms, each the part of the block's square footprint that lies
+    in one angular sector and outside that sector's chord of the hole circle; a slab closes the bottom.
+    """
+    sx, sy, sz = size
+    r = peg_radius + clearance
+    _positive(name, size_x=sx, size_y=sy, size_z=sz, hole_radius=r, hole_depth=hole_depth)
+    if 2 * r >= min(sx, sy) - 0.004:
+        raise ConfigError(f"object '{name}': hole radius {r:.4f} m leaves no wall in a {sx}x{sy} m base")
+    if hole_depth >= sz:
+        raise ConfigError(f"object '{name}': hole_depth {hole_depth} must be below the base height {sz}")
+    floor = sz - hole_depth
+    slab = trimesh.creation.box(extents=[sx, sy, floor])
+    slab.apply_translation([0, 0, floor / 2])
+    pieces = [slab]
+    half = np.array([sx / 2, sy / 2])
+    corners = [np.array(c) * half for c in ((1, 1), (-1, 1), (-1, -1), (1, -1))]
+    for k in range(sectors):
+        a0, a1 = 2 * math.pi * k / sectors, 2 * math.pi * (k + 1) / sectors
+        pts = [r * np.array([math.cos(a0), math.sin(a0)]), r * np.array([math.cos(a1), math.sin(a1)])]
+        pts += [_ray_to_box(a0, half), _ray_to_box(a1, half)]
+        pts += [c for c in corners if _angle_in(math.atan2(c[1], c[0]), a0, a1)]
+        xy = np.array(pts)
+        verts = np.concatenate([np.c_[xy, np.full(len(xy), floor)], np.c_[xy, np.full(len(xy), sz)]])
+        pieces.append(trimesh.convex.convex_hull(verts))
+    return ObjectAsset(name, pieces, _box_corners(size), False, params={"hole_radius": r, "hole_top": sz}, **kw)
+
+
+def _ray_to_box(angle: float, half: np.ndarray) -> np.ndarray:
+    d = np.array([math.cos(angle), math.sin(angle)])
+    with np.errstate(divide="ignore"):
+        t = np.min(np.where(np.abs(d) > 1e-12, half / np.abs(d), np.inf))
+    return t * d
+
+
+def _angle_in(a: float, a0: float, a1: float) -> bool:
+    a = a % (2 * math.pi)
+    return a0 < a < a1
+
+
+def _positive(name: str, **values: float) -> None:
+    for key, v in values.items():
+        if not (isinstance(v, (int, float)) and v > 0):
+            raise ConfigError(f"object '{name}': {key} must be a positive length in metres, got {v!r}")
+
+
+SHAPES = {"peg": peg, "handle": handle, "base_with_hole": base_with_hole}
+
+
+def make_object(name: str, shape: str, **params) -> ObjectAsset:
+    if shape not in SHAPES:
+        raise ConfigError(f"object '{name}': unknown shape '{shape}', available {sorted(SHAPES)}")
+    try:
+        return SHAPES[shape](name, **params)
+    except TypeError as e:
+        raise ConfigError(f"object '{name}' ({shape}): {e}") from None

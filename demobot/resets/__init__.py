@@ -1,0 +1,1 @@
+"""Reset strategies (registry ``reset``): where a world starts its next episode."""

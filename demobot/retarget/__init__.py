@@ -1,0 +1,1 @@
+"""Retargeting: MANO hand joints -> robot hand joints + base pose (eq. 2), then arm IK."""

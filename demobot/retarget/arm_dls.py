@@ -1,0 +1,80 @@
+"""``arm_ik=dls``: damped least-squares IK with pinocchio, the hand's palm frame as end effector.
+
+Each frame starts from the previous solution (the first from ``q_init`` or the home posture) and
+minimises ||log6(T_palm^-1 T_target)||^2 + damping ||dq||^2 + posture_weight ||q - q_home||^2
+within the joint limits. Frames that do not converge are reported, not hidden.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from demobot.retarget.registry import ARM_IK
+
+
+@dataclass
+class IKRobot:
+    arm: str
+    hand: str
+    T_world_base: np.ndarray  # [4,4] pose of the arm's base link in the world
+
+
+@dataclass
+class ArmMotion:
+    q: np.ndarray  # [T, na]
+    pos_err: np.ndarray  # [T] m
+    rot_err: np.ndarray  # [T] rad
+    reachable: np.ndarray  # [T] bool: converged within the tolerances
+
+
+@ARM_IK.register("dls")
+class DampedLeastSquaresIK:
+    def __init__(self, damping=1e-3, posture_weight=1e-2, max_iters=100, tol_pos=1e-4, tol_rot=1e-3):
+        self.damping, self.posture_weight = damping, posture_weight
+        self.max_iters, self.tol_pos, self.tol_rot = max_iters, tol_pos, tol_rot
+
+    def _model(self, robot: IKRobot):
+        import pinocchio as pin
+
+        from demobot.robots.urdf import compose_chain, home_posture
+
+        urdf, names = compose_chain(robot.arm, robot.hand)
+        full = pin.buildModelFromXML(urdf)
+        lock = [full.getJointId(j) for j in names.hand_joints]
+        model = pin.buildReducedModel(full, lock, pin.neutral(full))
+        home = np.array(home_posture(robot.arm, robot.hand)[:len(names.arm_joints)])
+        q_home = np.zeros(model.nq)
+        for k, j in enumerate(names.arm_joints):
+            q_home[model.idx_qs[model.getJointId(j)]] = home[k]
+        return pin, model, model.getFrameId(names.palm), q_home
+
+    def solve(self, robot: IKRobot, base_poses, q_init=None) -> ArmMotion:
+        pin, model, fid, q_home = self._model(robot)
+        data = model.createData()
+        T_base_world = np.linalg.inv(np.asarray(robot.T_world_base))
+        lo, hi = model.lowerPositionLimit, model.upperPositionLimit
+        q = np.clip(q_home if q_init is None else np.asarray(q_init, dtype=float), lo, hi)
+        out_q, pos_err, rot_err = [], [], []
+        eye = np.eye(model.nv)
+        for T_target in np.asarray(base_poses):
+            target = pin.SE3(T_base_world @ T_target)
+            for _ in range(self.max_iters):
+                pin.framesForwardKinematics(model, data, q)
+                iMd = data.oMf[fid].actInv(target)
+                err = pin.log(iMd).vector
+                if np.linalg.norm(err[:3]) < self.tol_pos and np.linalg.norm(err[3:]) < self.tol_rot:
+                    break
+                J = pin.computeFrameJacobian(model, data, q, fid)  # LOCAL frame
+                J = -pin.Jlog6(iMd.inverse()) @ J
+                H = J.T @ J + (self.damping + self.posture_weight) * eye
+                v = np.linalg.solve(H, -J.T @ err + self.posture_weight * (q_home - q))
+                q = np.clip(pin.integrate(model, q, v), lo, hi)
+            pin.framesForwardKinematics(model, data, q)
+            err = pin.log(data.oMf[fid].actInv(target)).vector
+            out_q.append(q.copy())
+            pos_err.append(np.linalg.norm(err[:3]))
+            rot_err.append(np.linalg.norm(err[3:]))
+        pos_err, rot_err = np.array(pos_err), np.array(rot_err)
+        return ArmMotion(q=np.array(out_q), pos_err=pos_err, rot_err=rot_err,
+                         reachable=(pos_err <= self.tol_pos) & (rot_err <= self.tol_rot))

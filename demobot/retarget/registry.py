@@ -1,0 +1,13 @@
+"""Registries ``retargeter`` and ``arm_ik``.
+
+retargeter: ``retarget(joints3d, hand) -> HandMotion``: from MANO joints [T,21,3] (world frame) to robot
+hand joint angles [T,nh] and the floating base pose [T,4,4].
+arm_ik: ``solve(robot, base_poses, q_init) -> ArmMotion``: arm joint angles [T,na] that put the hand
+base at the given poses, with per-frame position/orientation residuals and a reachable mask.
+"""
+from demobot.registry import Registry
+
+RETARGETER = Registry("retargeter", "retarget(joints3d [T,21,3], hand) -> hand joints [T,nh] + base pose [T,4,4]",
+                      methods=("retarget",))
+ARM_IK = Registry("arm_ik", "solve(robot, base_poses [T,4,4], q_init) -> arm joints [T,na] + residuals",
+                  methods=("solve",))

@@ -1,0 +1,70 @@
+"""What a reward term sees, and the manager that sums the configured terms."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
+
+import torch
+
+from demobot.errors import ConfigError
+from demobot.tasks.spec import STAGE_TYPES
+
+
+@dataclass
+class RewardContext:
+    """Batched quantities of the acting hand and its object at one control step; all [N, ...]."""
+
+    hand_pos: torch.Tensor  # [N,3] palm (the hand's end-effector)
+    fingertips: torch.Tensor  # [N,F,3]
+    object_com: torch.Tensor  # [N,3]
+    object_surface: torch.Tensor  # [N,P,3] points sampled on the object's surface
+    object_keypoints: torch.Tensor  # [N,K,3]
+    goal_keypoints: torch.Tensor  # [N,K,3]
+    object_height: torch.Tensor  # [N] height of the object's lowest keypoint above the table top
+    stage: torch.Tensor  # [N] long, index into STAGE_TYPES
+    events: dict = field(default_factory=dict)  # task events as [N] bool: "goal_left", "switch", ...
+    thresholds: dict = field(default_factory=dict)  # current curriculum thresholds (delta_goal, ...)
+
+    def d_h2o(self) -> torch.Tensor:
+        return torch.linalg.norm(self.hand_pos - self.object_com, dim=-1)
+
+    def d_f2o(self) -> torch.Tensor:
+        """Mean over fingertips of the distance to the closest sampled surface point."""
+        d = torch.cdist(self.fingertips, self.object_surface)  # [N,F,P]
+        return d.min(dim=-1).values.mean(dim=-1)
+
+    def d_goal(self) -> torch.Tensor:
+        return torch.linalg.norm(self.object_keypoints - self.goal_keypoints, dim=-1).mean(dim=-1)
+
+
+class RewardTerm:
+    """One row of table 2. Subclasses implement :meth:`value`."""
+
+    def __init__(self, scale: float = 1.0, stages: Sequence[str] = STAGE_TYPES):
+        unknown = [s for s in stages if s not in STAGE_TYPES]
+        if unknown:
+            raise ConfigError(f"{type(self).__name__}: unknown stages {unknown}, use {list(STAGE_TYPES)}")
+        self.scale = float(scale)
+        self.stages = tuple(stages)
+        self._mask = torch.tensor([s in self.stages for s in STAGE_TYPES])
+
+    def value(self, ctx: RewardContext) -> torch.Tensor:
+        raise NotImplementedError(f"{type(self).__name__} must implement value(ctx)")
+
+    def __call__(self, ctx: RewardContext) -> torch.Tensor:
+        """Scaled term, zero where the world's current stage is not one of ``stages``."""
+        active = self._mask.to(ctx.stage.device)[ctx.stage]
+        return torch.where(active, self.scale * self.value(ctx), torch.zeros((), device=ctx.stage.device))
+
+
+class RewardManager:
+    """Sums the configured terms and keeps each one for logging."""
+
+    def __init__(self, terms: Mapping[str, RewardTerm]):
+        if not terms:
+            raise ConfigError("reward_term: no reward terms configured")
+        self.terms = dict(terms)
+
+    def __call__(self, ctx: RewardContext) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
+        parts = {name: term(ctx) for name, term in self.terms.items()}
+        return torch.stack(list(parts.values())).sum(0), parts

@@ -1,0 +1,268 @@
+"""Build the bimanual (or single-arm) scene with mujoco.MjSpec from composed example-robot-data URDFs.
+
+Layout (DESIGN.md): world z-up, origin on the floor under the table centre. Each robot is the URDF
+chain of demobot.robots.urdf attached at its base pose under the prefix "<name>/"; its links collide
+through fitted primitives (demobot.scene.colliders), it is driven by one torque motor per joint (the
+PD law and motor model live in the actuator plug-in), and gravity is compensated as the real arms do.
+"""
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from demobot.errors import ConfigError
+from demobot.objects import make_object
+from demobot.robots.urdf import ARMS, HANDS, ChainNames, compose_chain, home_posture
+from demobot.scene import colliders
+from demobot.scene.info import ObjectInfo, RobotInfo, SceneInfo
+from demobot.scene.spec import SceneConfig
+
+# Collision groups as contype bits: a pair collides when one's contype meets the other's conaffinity.
+TABLE, OBJECT = 1, 2
+_ROBOT_BITS = (4, 8)
+
+
+@dataclass
+class Scene:
+    model: mujoco.MjModel
+    spec: mujoco.MjSpec | None  # None for a scene loaded from a file
+    info: SceneInfo
+    config: SceneConfig
+
+    def save(self, path) -> None:
+        """One file with the compiled model and its index maps, for machines without the URDF assets."""
+        import pickle
+        import tempfile
+        from pathlib import Path
+
+        path = Path(path)
+        with tempfile.TemporaryDirectory() as tmp:
+            mjb = Path(tmp) / "m.mjb"
+            mujoco.mj_saveModel(self.model, str(mjb), None)
+            blob = {"format": "demobot-scene-1", "mjb": mjb.read_bytes(), "info": self.info, "config": self.config}
+        tmp_path = path.with_suffix(path.suffix + ".tmp")
+        tmp_path.write_bytes(pickle.dumps(blob))
+        tmp_path.replace(path)  # atomic: never a half-written scene file
+
+    @classmethod
+    def load(cls, path) -> "Scene":
+        import pickle
+        import tempfile
+        from pathlib import Path
+
+        try:
+            blob = pickle.loads(Path(path).read_bytes())
+        except (OSError, pickle.UnpicklingError, EOFError) as e:
+            raise ConfigError(f"scene file {path}: cannot be read ({e})") from None
+        if not isinstance(blob, dict) or blob.get("format") != "demobot-scene-1":
+            raise ConfigError(f"scene file {path}: not a DemoBot scene file")
+        with tempfile.TemporaryDirectory() as tmp:
+            mjb = Path(tmp) / "m.mjb"
+            mjb.write_bytes(blob["mjb"])
+            model = mujoco.MjModel.from_binary_path(str(mjb))
+        return cls(model=model, spec=None, info=blob["info"], config=blob["config"])
+
+
+def _mjcf_compiler(urdf: str) -> str:
+    """URDF text with MuJoCo's compiler extension: keep fixed links as bodies, absolute mesh paths."""
+    root = ET.fromstring(urdf)
+    ext = ET.SubElement(root, "mujoco")
+    ET.SubElement(ext, "compiler", strippath="false", fusestatic="false", balanceinertia="true",
+                  discardvisual="false", angle="radian")
+    return ET.tostring(root, encoding="unicode")
+
+
+def _robot_spec(urdf: str, names: ChainNames, arm: str, hand: str, bit: int, cfg: SceneConfig) -> mujoco.MjSpec:
+    rs = mujoco.MjSpec.from_string(_mjcf_compiler(urdf))
+    meshes = {m.name: m for m in rs.meshes}
+    others = sum(_ROBOT_BITS) & ~bit
+    affinity = TABLE | OBJECT | (others if True else 0) | (bit if cfg.self_collision else 0)
+    a, h = ARMS[arm], HANDS[hand]
+    hand_joints = set(names.hand_joints)
+    for j in rs.joints:
+        p = h if j.name in hand_joints else a
+        j.armature, j.frictionloss = p.armature, 0.0
+        j.damping = [p.damping, 0.0, 0.0]  # MuJoCo 4: linear coefficient first
+    for body in rs.bodies:
+        if body.name == "world":
+            continue
+        body.gravcomp = 1.0
+        geoms = list(body.geoms)
+        vis = [g for g in geoms if g.contype == 0 and g.conaffinity == 0]
+        col = [g for g in geoms if not (g.contype == 0 and g.conaffinity == 0)]
+        src = [g for g in vis if g.type == mujoco.mjtGeom.mjGEOM_MESH] or [
+            g for g in col if g.type == mujoco.mjtGeom.mjGEOM_MESH]
+        for g in col:
+            rs.delete(g)
+        if not cfg.visual:
+            for g in vis:
+                rs.delete(g)
+        if not src:
+            continue
+        pts = np.concatenate([
+            colliders.link_vertices(meshes[g.meshname].file, meshes[g.meshname].scale, g.pos, g.quat) for g in src])
+        prim = colliders.fit_box(pts) if body.name == names.palm else colliders.fit_capsule(pts)
+        kind = {"box": mujoco.mjtGeom.mjGEOM_BOX, "capsule": mujoco.mjtGeom.mjGEOM_CAPSULE,
+                "sphere": mujoco.mjtGeom.mjGEOM_SPHERE}[prim.kind]
+        size = list(prim.size) + [0.0] * (3 - len(prim.size))
+        body.add_geom(name=f"{body.name}_collision", type=kind, pos=prim.pos, quat=prim.quat, size=size,
+                      contype=bit, conaffinity=affinity, condim=3, friction=[1.0, 0.005, 0.0001],
+                      group=3, rgba=[0.9, 0.5, 0.2, 0.4])
+    if not cfg.visual:
+        for m in list(rs.meshes):
+            rs.delete(m)
+    if cfg.self_collision:
+        _exclude_neighbours(rs)
+    return rs
+
+
+def _exclude_neighbours(rs: mujoco.MjSpec) -> None:
+    """Exclude contacts between bodies up to two links apart (MuJoCo itself only filters parent-child)."""
+    parent = {b.name: b.parent.name for b in rs.bodies if b.name != "world"}
+    for b in parent:
+        p = parent.get(b)
+        gp = parent.get(p) if p else None
+        for other in (p, gp):
+            if other and other != "world":
+                rs.add_exclude(bodyname1=other, bodyname2=b)
+
+
+def _yaw_quat(yaw: float) -> list[float]:
+    return [float(np.cos(yaw / 2)), 0.0, 0.0, float(np.sin(yaw / 2))]
+
+
+def build_scene(cfg: SceneConfig) -> Scene:
+    if not cfg.robots:
+        raise ConfigError("scene: at least one robot is needed (task.scene.robots)")
+    if len(cfg.robots) > len(_ROBOT_BITS):
+        raise ConfigError(f"scene: at most {len(_ROBOT_BITS)} robots, got {len(cfg.robots)}")
+    spec = mujoco.MjSpec()
+    spec.modelname = "demobot"
+    _set_physics(spec, cfg)
+    world = spec.worldbody
+    top = cfg.table_height
+    world.add_light(pos=[0, 0, 3.0], dir=[0, 0, -1], diffuse=[0.8, 0.8, 0.8], castshadow=False)
+    world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[3, 3, 0.05], contype=TABLE,
+                   conaffinity=OBJECT, rgba=[0.8, 0.8, 0.8, 1])
+    world.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_BOX, pos=[0, 0, top / 2],
+                   size=[cfg.table_size[0] / 2, cfg.table_size[1] / 2, top / 2], contype=TABLE,
+                   conaffinity=OBJECT | sum(_ROBOT_BITS), rgba=[0.55, 0.4, 0.3, 1])
+    world.add_camera(name="front", pos=[1.3, 0.0, top + 0.6], xyaxes=[0, 1, 0, -0.42, 0, 0.91])
+
+    chains = []
+    for i, mount in enumerate(cfg.robots):
+        urdf, names = compose_chain(mount.arm, mount.hand)
+        rs = _robot_spec(urdf, names, mount.arm, mount.hand, _ROBOT_BITS[i], cfg)
+        frame = world.add_frame(pos=[mount.base_pos[0], mount.base_pos[1], top + mount.base_pos[2]],
+                                quat=_yaw_quat(mount.base_yaw))
+        spec.attach(rs, frame=frame, prefix=f"{mount.name}/")
+        chains.append((mount, names))
+        for j in names.joints:
+            eff = HANDS[mount.hand].effort if j in names.hand_joints else names.effort[j]
+            act = spec.add_actuator(name=f"{mount.name}/{j}", target=f"{mount.name}/{j}",
+                                    trntype=mujoco.mjtTrn.mjTRN_JOINT)
+            act.set_to_motor()
+            act.ctrllimited = True
+            act.ctrlrange = [-eff, eff]
+
+    assets = {}
+    for o in cfg.objects:
+        asset = make_object(o.name, o.shape, **o.params)
+        assets[o.name] = asset
+        pos = [o.pos[0], o.pos[1], top - asset.bottom + 1e-4]
+        body = world.add_body(name=o.name, pos=pos, quat=_yaw_quat(o.yaw))
+        if not o.fixed:
+            body.add_freejoint(name=f"{o.name}/free")
+        for k, piece in enumerate(asset.pieces):
+            mesh = spec.add_mesh(name=f"{o.name}/piece{k}")
+            mesh.uservert = np.asarray(piece.vertices, dtype=np.float32).ravel().tolist()
+            mesh.userface = np.asarray(piece.faces, dtype=np.int32).ravel().tolist()
+            body.add_geom(name=f"{o.name}/piece{k}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh.name,
+                          density=asset.density, contype=OBJECT, conaffinity=TABLE | OBJECT | sum(_ROBOT_BITS),
+                          condim=4, friction=[1.0, 0.01, 0.001], rgba=[0.2, 0.5, 0.9, 1])
+        for k, kp in enumerate(asset.keypoints):
+            body.add_site(name=f"{o.name}/kp{k}", pos=kp.tolist(), size=[0.004, 0, 0], group=4)
+
+    try:
+        model = spec.compile()
+    except ValueError as e:
+        raise ConfigError(f"scene does not compile: {e}") from None
+    info = _scene_info(model, cfg, chains, assets)
+    spec.add_key(name="home", qpos=info.home_qpos.tolist())
+    model = spec.compile()
+    return Scene(model=model, spec=spec, info=info, config=cfg)
+
+
+def _set_physics(spec: mujoco.MjSpec, cfg: SceneConfig) -> None:
+    p, opt = cfg.physics, spec.option
+    cones = {"elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC, "pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL}
+    integrators = {"implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST, "euler": mujoco.mjtIntegrator.mjINT_EULER,
+                   "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT}
+    if p.cone not in cones:
+        raise ConfigError(f"physics.cone: '{p.cone}' is not one of {sorted(cones)}")
+    if p.integrator not in integrators:
+        raise ConfigError(f"physics.integrator: '{p.integrator}' is not one of {sorted(integrators)}")
+    if not p.timestep > 0:
+        raise ConfigError(f"physics.timestep must be positive, got {p.timestep}")
+    opt.timestep, opt.iterations, opt.ls_iterations, opt.impratio = p.timestep, p.iterations, p.ls_iterations, p.impratio
+    opt.cone, opt.integrator = cones[p.cone], integrators[p.integrator]
+
+
+def _id(model, kind, name: str) -> int:
+    i = mujoco.mj_name2id(model, kind, name)
+    if i < 0:
+        raise ConfigError(f"scene: no {kind.name[5:].lower()} named '{name}'")
+    return i
+
+
+def _scene_info(model, cfg: SceneConfig, chains, assets) -> SceneInfo:
+    J, B, A, S = mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_ACTUATOR, mujoco.mjtObj.mjOBJ_SITE
+    home_qpos = model.qpos0.copy()
+    robots = []
+    for mount, names in chains:
+        pre = f"{mount.name}/"
+        jids = [_id(model, J, pre + j) for j in names.joints]
+        home = np.clip(np.array(home_posture(mount.arm, mount.hand)), model.jnt_range[jids, 0], model.jnt_range[jids, 1])
+        qadr = model.jnt_qposadr[jids]
+        home_qpos[qadr] = home
+        robots.append(RobotInfo(
+            name=mount.name, arm=mount.arm, hand=mount.hand, joint_names=[pre + j for j in names.joints],
+            n_arm=len(names.arm_joints), qpos_adr=qadr, dof_adr=model.jnt_dofadr[jids],
+            actuator_ids=np.array([_id(model, A, pre + j) for j in names.joints]),
+            base_body=_id(model, B, pre + names.base_link), flange_body=_id(model, B, pre + names.flange),
+            palm_body=_id(model, B, pre + names.palm),
+            fingertip_bodies=np.array([_id(model, B, pre + t) for t in names.fingertips]), home=home,
+        ))
+    objects = []
+    for o in cfg.objects:
+        body = _id(model, B, o.name)
+        jnt = model.body_jntadr[body]
+        asset = assets[o.name]
+        objects.append(ObjectInfo(
+            name=o.name, body=body, qpos_adr=int(model.jnt_qposadr[jnt]) if jnt >= 0 else None,
+            dof_adr=int(model.jnt_dofadr[jnt]) if jnt >= 0 else None,
+            keypoint_sites=np.array([_id(model, S, f"{o.name}/kp{k}") for k in range(len(asset.keypoints))]),
+            keypoints_local=asset.keypoints.copy(), axis_symmetric=asset.axis_symmetric,
+            init_pos=model.body_pos[body].copy(), init_quat=model.body_quat[body].copy(),
+        ))
+    # Per-actuator tables in actuator order, gathered from the chain specs.
+    nu = model.nu
+    kp, kd, eff, vel = (np.zeros(nu) for _ in range(4))
+    for mount, names in chains:
+        a, h = ARMS[mount.arm], HANDS[mount.hand]
+        for k, j in enumerate(names.joints):
+            i = _id(model, A, f"{mount.name}/{j}")
+            is_hand = j in names.hand_joints
+            kp[i] = h.kp if is_hand else a.kp[k]
+            kd[i] = h.kd if is_hand else a.kd[k]
+            eff[i] = model.actuator_ctrlrange[i, 1]
+            vel[i] = names.velocity.get(j, np.inf)
+    trn = model.actuator_trnid[:, 0]
+    return SceneInfo(
+        robots=robots, objects=objects, table_top=cfg.table_height, home_qpos=home_qpos,
+        kp=kp, kd=kd, effort=eff, velocity=vel, joint_range=model.jnt_range[trn].copy(),
+        actuator_qpos_adr=model.jnt_qposadr[trn].copy(), actuator_dof_adr=model.jnt_dofadr[trn].copy(),
+    )

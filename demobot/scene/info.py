@@ -1,0 +1,64 @@
+"""Index maps of a compiled scene: where each robot's joints, actuators and bodies live in the model."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class RobotInfo:
+    name: str
+    arm: str
+    hand: str
+    joint_names: list[str]  # scene names, arm joints then hand joints
+    n_arm: int
+    qpos_adr: np.ndarray  # [nj] into qpos
+    dof_adr: np.ndarray  # [nj] into qvel
+    actuator_ids: np.ndarray  # [nj]
+    base_body: int
+    flange_body: int
+    palm_body: int
+    fingertip_bodies: np.ndarray  # [nf]
+    home: np.ndarray  # [nj] joint angles of the home posture
+
+
+@dataclass
+class ObjectInfo:
+    name: str
+    body: int
+    qpos_adr: int | None  # start of the free joint's 7 numbers, None if welded
+    dof_adr: int | None
+    keypoint_sites: np.ndarray  # [K]
+    keypoints_local: np.ndarray  # [K, 3]
+    axis_symmetric: bool
+    init_pos: np.ndarray  # [3]
+    init_quat: np.ndarray  # [4] wxyz
+
+
+@dataclass
+class SceneInfo:
+    robots: list[RobotInfo]
+    objects: list[ObjectInfo]
+    table_top: float
+    home_qpos: np.ndarray  # [nq]
+    kp: np.ndarray  # [nu] default PD gains per actuator
+    kd: np.ndarray
+    effort: np.ndarray  # [nu] torque limit (stall torque of the motor model), Nm
+    velocity: np.ndarray  # [nu] no-load joint speed, rad/s
+    joint_range: np.ndarray  # [nu, 2]
+    actuator_qpos_adr: np.ndarray  # [nu] the joint each actuator drives
+    actuator_dof_adr: np.ndarray
+    extra: dict = field(default_factory=dict)
+
+    def robot(self, name: str) -> RobotInfo:
+        for r in self.robots:
+            if r.name == name:
+                return r
+        raise KeyError(f"no robot '{name}' in scene: {[r.name for r in self.robots]}")
+
+    def object(self, name: str) -> ObjectInfo:
+        for o in self.objects:
+            if o.name == name:
+                return o
+        raise KeyError(f"no object '{name}' in scene: {[o.name for o in self.objects]}")

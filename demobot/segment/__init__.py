@@ -1,0 +1,1 @@
+"""Temporal segmentation of the full-body trajectory at keyframes (report algorithm 1)."""

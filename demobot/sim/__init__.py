@@ -1,0 +1,1 @@
+"""Batched simulator backends behind one torch interface (registry ``sim``)."""

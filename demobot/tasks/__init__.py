@@ -1,0 +1,1 @@
+"""Task definitions (registry ``task``): robots, objects, segments and success tolerances of a task."""
