@@ -12,7 +12,8 @@ from demobot.errors import ConfigError
 from demobot.resets.registry import RESET
 from demobot.rewards.base import RewardManager
 from demobot.rewards.registry import REWARD_TERM
-from demobot.scene.builder import Scene, build_scene
+from demobot.scene.builder import build_scene
+from demobot.scene.scene import Scene
 from demobot.sim.factory import build_sim
 from demobot.tasks.registry import TASK
 from demobot.tasks.spec import TaskSpec

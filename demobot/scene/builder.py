@@ -8,7 +8,6 @@ PD law and motor model live in the actuator plug-in), and gravity is compensated
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -18,52 +17,12 @@ from demobot.objects import make_object
 from demobot.robots.urdf import ARMS, HANDS, ChainNames, compose_chain, home_posture
 from demobot.scene import colliders
 from demobot.scene.info import ObjectInfo, RobotInfo, SceneInfo
+from demobot.scene.scene import Scene
 from demobot.scene.spec import SceneConfig
 
 # Collision groups as contype bits: a pair collides when one's contype meets the other's conaffinity.
 TABLE, OBJECT = 1, 2
 _ROBOT_BITS = (4, 8)
-
-
-@dataclass
-class Scene:
-    model: mujoco.MjModel
-    spec: mujoco.MjSpec | None  # None for a scene loaded from a file
-    info: SceneInfo
-    config: SceneConfig
-
-    def save(self, path) -> None:
-        """One file with the compiled model and its index maps, for machines without the URDF assets."""
-        import pickle
-        import tempfile
-        from pathlib import Path
-
-        path = Path(path)
-        with tempfile.TemporaryDirectory() as tmp:
-            mjb = Path(tmp) / "m.mjb"
-            mujoco.mj_saveModel(self.model, str(mjb), None)
-            blob = {"format": "demobot-scene-1", "mjb": mjb.read_bytes(), "info": self.info, "config": self.config}
-        tmp_path = path.with_suffix(path.suffix + ".tmp")
-        tmp_path.write_bytes(pickle.dumps(blob))
-        tmp_path.replace(path)  # atomic: never a half-written scene file
-
-    @classmethod
-    def load(cls, path) -> "Scene":
-        import pickle
-        import tempfile
-        from pathlib import Path
-
-        try:
-            blob = pickle.loads(Path(path).read_bytes())
-        except (OSError, pickle.UnpicklingError, EOFError) as e:
-            raise ConfigError(f"scene file {path}: cannot be read ({e})") from None
-        if not isinstance(blob, dict) or blob.get("format") != "demobot-scene-1":
-            raise ConfigError(f"scene file {path}: not a DemoBot scene file")
-        with tempfile.TemporaryDirectory() as tmp:
-            mjb = Path(tmp) / "m.mjb"
-            mjb.write_bytes(blob["mjb"])
-            model = mujoco.MjModel.from_binary_path(str(mjb))
-        return cls(model=model, spec=None, info=blob["info"], config=blob["config"])
 
 
 def _mjcf_compiler(urdf: str) -> str:

@@ -12,7 +12,7 @@ from typing import Callable, Optional
 import mujoco
 import torch
 
-from demobot.scene.builder import Scene
+from demobot.scene.scene import Scene
 
 # Fields of a snapshot: everything that determines the next step of a world (MuJoCo's
 # mjSTATE_INTEGRATION minus what DemoBot never sets: mocap, applied forces, user data).

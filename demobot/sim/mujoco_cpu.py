@@ -62,9 +62,17 @@ class MujocoCPUSim(BatchedSim):
 
     def step(self, nsubsteps: int = 1, control: Optional[Control] = None) -> None:
         m = self.model
+        if control is None:  # nothing between substeps: each thread runs all of them for its worlds
+            def run_all(chunk):
+                for i in chunk:
+                    for _ in range(nsubsteps):
+                        mujoco.mj_step(m, self.datas[i])
+                    mujoco.mj_kinematics(m, self.datas[i])
+
+            self._map(run_all)
+            return
         for _ in range(nsubsteps):
-            if control is not None:
-                self.set("ctrl", control(self))
+            self.set("ctrl", control(self))
 
             def run(chunk):
                 for i in chunk:

@@ -27,7 +27,7 @@ class MujocoWarpSim(BatchedSim):
                  graph: bool = True):
         import warp as wp
 
-        wp.config.quiet = True  # before mujoco_warp's import initialises Warp
+        wp.config.log_level = wp.LOG_WARNING  # no line per loaded kernel module
         import mujoco_warp as mjw
 
         if device.startswith("cuda") and not torch.cuda.is_available():
@@ -103,9 +103,16 @@ class MujocoWarpSim(BatchedSim):
     # --- time ----------------------------------------------------------------------------------
     def step(self, nsubsteps: int = 1, control: Optional[Control] = None) -> None:
         m, d, mjw = self.m, self.d, self.mjw
+        if control is None:  # nothing between substeps: one graph holds all of them
+            def steps():
+                for _ in range(nsubsteps):
+                    mjw.step(m, d)
+                mjw.kinematics(m, d)
+
+            self._run(f"step{nsubsteps}", steps)
+            return
         for _ in range(nsubsteps):
-            if control is not None:
-                self.set("ctrl", control(self))
+            self.set("ctrl", control(self))
             self._run("step", lambda: mjw.step(m, d))
         self._run("kinematics", lambda: mjw.kinematics(m, d))
 
