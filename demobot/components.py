@@ -35,7 +35,13 @@ def build_task(cfg) -> TaskSpec:
     if cfg.get("task") is None:
         raise ConfigError("no task selected: add +task=<name> (conf/task/: sync, async, single_one_step, "
                           "single_multi_step)")
-    return TASK.build(as_dict(cfg.task))
+    task = as_dict(cfg.task)
+    try:
+        return TASK.build(task)
+    except ConfigError as e:
+        msg = str(e)
+        where = f"task '{task.get('task_name', '?')}'"
+        raise ConfigError(msg if msg.startswith(where) else f"{where} (conf/task): {msg}") from None
 
 
 @dataclass

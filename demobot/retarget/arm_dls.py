@@ -1,8 +1,9 @@
 """``arm_ik=dls``: damped least-squares IK with pinocchio, the hand's palm frame as end effector.
 
-Each frame starts from the previous solution (the first from ``q_init`` or the home posture) and
-minimises ||log6(T_palm^-1 T_target)||^2 + damping ||dq||^2 + posture_weight ||q - q_home||^2
-within the joint limits. Frames that do not converge are reported, not hidden.
+Each frame starts from the previous solution (the first from ``q_init`` or the home posture). A step
+is the damped pseudo-inverse solution of the 6D pose error log6(T_palm^-1 T_target), plus a pull
+towards the home posture projected into the Jacobian's null space (so it never biases the pose),
+then clipped to the joint limits. Frames that do not converge are reported, not hidden.
 """
 from __future__ import annotations
 
@@ -30,7 +31,7 @@ class ArmMotion:
 
 @ARM_IK.register("dls")
 class DampedLeastSquaresIK:
-    def __init__(self, damping=1e-3, posture_weight=1e-2, max_iters=100, tol_pos=1e-4, tol_rot=1e-3):
+    def __init__(self, damping=1e-3, posture_weight=0.1, max_iters=100, tol_pos=1e-4, tol_rot=1e-3):
         self.damping, self.posture_weight = damping, posture_weight
         self.max_iters, self.tol_pos, self.tol_rot = max_iters, tol_pos, tol_rot
 
@@ -56,7 +57,7 @@ class DampedLeastSquaresIK:
         lo, hi = model.lowerPositionLimit, model.upperPositionLimit
         q = np.clip(q_home if q_init is None else np.asarray(q_init, dtype=float), lo, hi)
         out_q, pos_err, rot_err = [], [], []
-        eye = np.eye(model.nv)
+        eye6, eye = np.eye(6), np.eye(model.nv)
         for T_target in np.asarray(base_poses):
             target = pin.SE3(T_base_world @ T_target)
             for _ in range(self.max_iters):
@@ -67,8 +68,8 @@ class DampedLeastSquaresIK:
                     break
                 J = pin.computeFrameJacobian(model, data, q, fid)  # LOCAL frame
                 J = -pin.Jlog6(iMd.inverse()) @ J
-                H = J.T @ J + (self.damping + self.posture_weight) * eye
-                v = np.linalg.solve(H, -J.T @ err + self.posture_weight * (q_home - q))
+                J_pinv = J.T @ np.linalg.inv(J @ J.T + self.damping * eye6)
+                v = -J_pinv @ err + (eye - J_pinv @ J) @ (self.posture_weight * (q_home - q))
                 q = np.clip(pin.integrate(model, q, v), lo, hi)
             pin.framesForwardKinematics(model, data, q)
             err = pin.log(data.oMf[fid].actInv(target)).vector

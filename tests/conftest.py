@@ -1,0 +1,44 @@
+import os
+import sys
+from pathlib import Path
+
+import pytest
+from omegaconf import OmegaConf
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+
+def task_config(name: str) -> dict:
+    return OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "task" / f"{name}.yaml"), resolve=True)
+
+
+@pytest.fixture(scope="session")
+def builtin():
+    from demobot import plugin_loader
+
+    plugin_loader.load_builtin()
+    return plugin_loader
+
+
+@pytest.fixture(scope="session")
+def sync_task(builtin):
+    from demobot.tasks.registry import TASK
+
+    return TASK.build(task_config("sync"))
+
+
+@pytest.fixture(scope="session")
+def sync_scene(sync_task):
+    from demobot.scene.builder import build_scene
+
+    return build_scene(sync_task.scene_config())
+
+
+@pytest.fixture(scope="session")
+def single_scene(builtin):
+    from demobot.scene.builder import build_scene
+    from demobot.tasks.registry import TASK
+
+    return build_scene(TASK.build(task_config("single_multi_step")).scene_config())

@@ -1,0 +1,50 @@
+import math
+
+import pytest
+import torch
+
+from demobot.rewards.base import RewardContext, RewardManager
+from demobot.rewards.registry import REWARD_TERM
+from demobot.tasks.spec import STAGE_TYPES
+
+
+@pytest.fixture
+def ctx():
+    """Two worlds: palm 0.3 m from the object's centre; fingertips 0.05 m off its surface."""
+    surface = torch.tensor([[[0.0, 0.0, 0.0], [0.0, 0.0, 0.1]]]).expand(2, -1, -1)
+    kps = torch.tensor([[[0.0, 0.0, 0.0], [0.0, 0.0, 0.1]]]).expand(2, -1, -1)
+    return RewardContext(
+        hand_pos=torch.tensor([[0.3, 0.0, 0.05], [0.0, 0.0, 0.05]]),
+        fingertips=torch.tensor([[[0.05, 0.0, 0.0], [0.05, 0.0, 0.1]]]).expand(2, -1, -1),
+        object_com=torch.tensor([[0.0, 0.0, 0.05]] * 2), object_surface=surface, object_keypoints=kps,
+        goal_keypoints=kps + torch.tensor([0.1, 0.0, 0.0]), object_height=torch.tensor([0.01, 0.2]),
+        stage=torch.tensor([STAGE_TYPES.index("reach"), STAGE_TYPES.index("goal")]),
+        events={"sync": torch.tensor([False, True])}, thresholds={})
+
+
+def build(name, **kw):
+    return REWARD_TERM.build({"name": name, **kw})
+
+
+def test_dense_terms_match_table_2(ctx, builtin):
+    assert torch.allclose(build("reach").value(ctx), torch.tensor([1 - math.tanh(1.0), 1.0]))
+    assert torch.allclose(build("grasp").value(ctx), torch.tensor([1 - math.tanh(1.0)] * 2))
+    assert torch.allclose(build("goal").value(ctx), torch.tensor([1 - math.tanh(1.0)] * 2))
+
+
+def test_bonuses_fire_on_their_thresholds(ctx, builtin):
+    assert build("reach_bonus", threshold=0.05).value(ctx).tolist() == [0.0, 1.0]
+    assert build("lift_bonus", threshold=0.05).value(ctx).tolist() == [0.0, 1.0]
+    assert build("goal_bonus", threshold=0.2).value(ctx).tolist() == [1.0, 1.0]
+    ctx.thresholds["delta_goal"] = 0.05  # the curriculum's threshold wins over the configured one
+    assert build("goal_bonus", threshold=0.2).value(ctx).tolist() == [0.0, 0.0]
+    assert build("sync_bonus").value(ctx).tolist() == [0.0, 1.0]
+
+
+def test_scale_and_stage_gating(ctx, builtin):
+    goal = build("goal", scale=15.0, stages=["goal"])
+    assert torch.allclose(goal(ctx), torch.tensor([0.0, 15 * (1 - math.tanh(1.0))]))
+    total, parts = RewardManager({"goal": goal, "reach": build("reach", scale=1.0)})(ctx)
+    assert torch.allclose(total, parts["goal"] + parts["reach"])
+    with pytest.raises(Exception, match="unknown stages"):
+        build("reach", stages=["flying"])

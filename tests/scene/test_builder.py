@@ -1,0 +1,62 @@
+import mujoco
+import numpy as np
+import pytest
+
+from demobot.errors import ConfigError
+from demobot.scene.builder import build_scene
+from demobot.scene.scene import Scene
+from demobot.scene.spec import SceneConfig
+
+
+def test_bimanual_scene_sizes_and_actuators(sync_scene):
+    m = sync_scene.model
+    assert (m.nq, m.nv, m.nu) == (2 * 23 + 2 * 7, 2 * 23 + 2 * 6, 46)  # 2x(7 arm + 16 hand) + 2 free objects
+    assert all(int(m.actuator_trntype[i]) == int(mujoco.mjtTrn.mjTRN_JOINT) for i in range(m.nu))
+    assert np.allclose(m.actuator_gainprm[:, 0], 1.0)  # torque motors: the actuator plug-in computes PD
+
+
+def test_robot_links_collide_through_primitives_only(sync_scene):
+    m = sync_scene.model
+    robot_bodies = set()
+    for r in sync_scene.info.robots:
+        robot_bodies |= {b for b in range(m.nbody) if m.body_rootid[b] == m.body_rootid[r.base_body]}
+    colliding = [g for g in range(m.ngeom) if m.geom_bodyid[g] in robot_bodies and m.geom_contype[g]]
+    assert colliding
+    primitives = {int(t) for t in (mujoco.mjtGeom.mjGEOM_CAPSULE, mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_SPHERE)}
+    assert {int(m.geom_type[g]) for g in colliding} <= primitives
+
+
+def test_home_pose_is_contact_free_and_objects_rest_on_the_table(sync_scene):
+    m, d = sync_scene.model, mujoco.MjData(sync_scene.model)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    for _ in range(200):
+        mujoco.mj_step(m, d)
+    robot_geoms = {g for g in range(m.ngeom) if m.geom_contype[g] & (4 | 8)}
+    pairs = {(d.contact[i].geom1, d.contact[i].geom2) for i in range(d.ncon)}
+    assert not any(a in robot_geoms or b in robot_geoms for a, b in pairs)
+    for o in sync_scene.info.objects:
+        assert abs(d.xpos[o.body][2] - sync_scene.info.table_top) < 2e-3  # bottom-centred frames rest at the top
+
+
+def test_single_arm_one_step_base_is_welded(builtin):
+    from demobot.tasks.registry import TASK
+    from tests.conftest import task_config
+
+    scene = build_scene(TASK.build(task_config("single_one_step")).scene_config())
+    assert scene.info.object("base").qpos_adr is None and scene.info.object("peg").qpos_adr is not None
+
+
+def test_save_load_roundtrip(sync_scene, tmp_path):
+    sync_scene.save(tmp_path / "s.pkl")
+    s = Scene.load(tmp_path / "s.pkl")
+    assert s.model.nq == sync_scene.model.nq and np.allclose(s.info.home_qpos, sync_scene.info.home_qpos)
+    (tmp_path / "bad.pkl").write_bytes(b"not a scene")
+    with pytest.raises(ConfigError, match="bad.pkl"):
+        Scene.load(tmp_path / "bad.pkl")
+
+
+def test_bad_physics_option_is_named():
+    cfg = SceneConfig.from_dict({"robots": [{"name": "a", "arm": "ur3", "hand": "allegro_right"}],
+                                 "physics": {"cone": "round"}})
+    with pytest.raises(ConfigError, match="physics.cone"):
+        build_scene(cfg)
