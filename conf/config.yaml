@@ -9,8 +9,8 @@ defaults:
   - pose_refiner: none
   - arm_ik: dls
   - segmenter: keyframe
-  - ablation: none
   - _self_
+  - ablation: none   # after _self_: an ablation file's overrides win over the values below
 
 stage: scene          # which stage runs (demobot/stages/__init__.py: STAGES)
 seed: 0
