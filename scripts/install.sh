@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Install DemoBot and its dependencies on a fresh Linux machine (Python >= 3.10).
+# torch: these machines hold a CPU build of 2.13.0 that pip takes from local disk; installing it first
+# keeps the project's torch range from pulling a multi-GB CUDA build.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PY=${PYTHON:-python3}
+if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+  # EGL on Mesa for offscreen MuJoCo rendering (MUJOCO_GL=egl); harmless where already present.
+  (apt-get update -qq && apt-get install -y -qq libegl1 libegl-mesa0 libgl1-mesa-dri >/dev/null) \
+    || echo "install.sh: apt-get failed; offscreen rendering may be unavailable" >&2
+fi
+"$PY" -m pip install -q --upgrade pip
+"$PY" -c "import torch" 2>/dev/null || "$PY" -m pip install -q "torch==2.13.0"
+"$PY" -m pip install -q -e ".[test]"
+echo "install.sh: DemoBot installed"
