@@ -27,6 +27,11 @@ scene_check:          # stage `scene`: build the task's scene, hold the home pos
   steps: 50           # control steps
   decimation: 4       # physics substeps per control step
 
+demo:                 # stage `demo`: the task's synthetic demonstration folder (demobot/demo/format.py)
+  dir: outputs/demos/${oc.select:task.task_name,no_task}
+  overwrite: false    # regenerate even when the folder matches the task's demo script
+  script_overrides: null  # e.g. {durations: {reach: 1.0, ...}} for a shorter demo
+
 plugins:
   modules: []         # extra modules to import, e.g. [plugins.upright] for the example in plugins/
   paths: ["${hydra:runtime.cwd}"]  # put on sys.path first, so a project folder like plugins/ imports

@@ -60,3 +60,14 @@ def test_bad_input_is_one_clear_line_and_writes_no_result(args, msg, tmp_path):
     assert msg in p.stderr, p.stderr[-2000:]
     assert "Traceback" not in p.stderr
     assert not (tmp_path / "run" / "summary.json").exists()
+
+
+def test_demo_stage_writes_once_then_reuses(tmp_path):
+    args = ["+task=sync", "stage=demo", f"demo.dir={tmp_path}/demo",
+            "demo.script_overrides={durations: {start: 0.1, reach: 0.2, grasp_and_lift: 0.3, goal: 0.2, hold: 0.1}, "
+            "camera: {width: 160, height: 120, fy: 150.0, pos: [1.05, 0.0, 1.6], look_at: [-0.1, 0.0, 0.95]}}"]
+    demobot(*args, tmp=tmp_path)
+    first = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert not first["cached"] and [k[1] for k in first["keyframes"]] == ["reach", "lift", "align", "pre_insert", "insert"]
+    demobot(*args, tmp=tmp_path)
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["cached"]

@@ -8,7 +8,7 @@ robots:
 objects:
   - {name: base, shape: base_with_hole, hand: left, pos: [0.05, 0.20], yaw: 0.0,
      params: {size: [0.08, 0.08, 0.05], peg_radius: 0.012, clearance: 0.001, hole_depth: 0.04}}
-  - {name: handle, shape: handle, hand: right, pos: [0.05, -0.20], yaw: 0.0,
+  - {name: handle, shape: handle, hand: right, pos: [0.05, -0.20], yaw: 1.5708,
      params: {radius: 0.012, length: 0.08, grip_size: [0.10, 0.03, 0.03]}}
 segments:
   - {label: reach_base, stage: reach, objects: [base]}
@@ -24,3 +24,19 @@ segments:
   - {label: insert, stage: goal, objects: [handle]}
 bonuses: [switch]
 switch_segment: 5
+demo:
+  fps: 30
+  durations: {start: 0.5, reach: 2.0, grasp_and_lift: 2.5, goal: 2.0, hold: 0.5}
+  lift_height: 0.10
+  hand_start: {left: [-0.30, 0.28, 0.98], right: [-0.30, -0.28, 0.98]}
+  grasps:
+    base: {fingers: [1, 0, 0], palm: [0, 0, -1], point: [0.0, 0.0, 0.04]}
+    handle: {fingers: [1, 0, 0], palm: [0, 0, -1], point: [0.0, 0.0, 0.095]}
+  goals:
+    carry_base: {base: {pos: [0.05, 0.10, 0.90]}}
+    place_base: {base: {pos: [0.05, 0.02, 0.7502]}}
+    carry_handle: {handle: {pos: [0.05, -0.06, 0.95], rpy: [0.0, 0.0, 1.5708]}}
+    align: {handle: {relative_to: base, pos: [0.0, 0.0, 0.15], rpy: [0.0, 0.0, 1.5708]}}
+    pre_insert: {handle: {relative_to: base, pos: [0.0, 0.0, 0.07], rpy: [0.0, 0.0, 1.5708]}}
+    insert: {handle: {relative_to: base, pos: [0.0, 0.0, 0.012], rpy: [0.0, 0.0, 1.5708]}}
+  camera: {width: 640, height: 480, fy: 600.0, pos: [1.05, 0.0, 1.60], look_at: [-0.10, 0.0, 0.95]}

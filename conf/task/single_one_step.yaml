@@ -15,3 +15,15 @@ segments:
   - {label: align, stage: goal, objects: [peg]}
   - {label: insert, stage: goal, objects: [peg]}
 bonuses: []
+demo:
+  fps: 30
+  durations: {start: 0.5, reach: 2.0, grasp_and_lift: 2.5, goal: 2.0, hold: 0.5}
+  lift_height: 0.10
+  hand_start: {right: [-0.25, -0.15, 0.98]}
+  grasps:
+    peg: {fingers: [1, 0, 0], palm: [0, 0, -1], point: [0.0, 0.0, 0.07]}
+  goals:
+    carry: {peg: {pos: [0.0, 0.0, 0.95]}}
+    align: {peg: {relative_to: base, pos: [0.0, 0.0, 0.15]}}
+    insert: {peg: {relative_to: base, pos: [0.0, 0.0, 0.012]}}
+  camera: {width: 640, height: 480, fy: 600.0, pos: [1.05, 0.0, 1.60], look_at: [-0.10, 0.0, 0.95]}

@@ -16,3 +16,18 @@ segments:
   - {label: pre_insert, stage: goal, objects: [base, peg]}
   - {label: insert, stage: goal, objects: [base, peg]}
 bonuses: [sync]
+# The synthetic demonstration (stage demo): where the person's hands start, how they hold each object
+# (hand axes in the object frame, grasp point) and each goal segment's object poses.
+demo:
+  fps: 30
+  durations: {start: 0.5, reach: 2.0, grasp_and_lift: 2.5, goal: 2.0, hold: 0.5}
+  lift_height: 0.10
+  hand_start: {left: [-0.30, 0.28, 0.98], right: [-0.30, -0.28, 0.98]}
+  grasps:
+    base: {fingers: [1, 0, 0], palm: [0, -1, 0], point: [0.0, 0.0, 0.025]}
+    peg: {fingers: [1, 0, 0], palm: [0, 0, -1], point: [0.0, 0.0, 0.07]}
+  goals:
+    align: {base: {pos: [0.02, 0.06, 1.00]}, peg: {relative_to: base, pos: [0.0, 0.0, 0.15]}}
+    pre_insert: {base: {pos: [0.02, 0.06, 1.00]}, peg: {relative_to: base, pos: [0.0, 0.0, 0.07]}}
+    insert: {base: {pos: [0.02, 0.06, 1.00]}, peg: {relative_to: base, pos: [0.0, 0.0, 0.012]}}
+  camera: {width: 640, height: 480, fy: 600.0, pos: [1.05, 0.0, 1.60], look_at: [-0.10, 0.0, 0.95]}

@@ -261,7 +261,8 @@ def write_demo(root, *, task: str, fps: float, camera: Camera, keyframes, object
     """Write a demo folder atomically: everything goes into a temporary sibling that is renamed at the end.
 
     ``objects``: name -> trimesh mesh; ``rgb_frames``: iterable of [H,W,3] uint8 RGB;
-    ``depth_frames``: iterable of [H,W] float metres (0 = invalid).
+    ``depth_frames``: iterable of [H,W] float metres (0 = invalid); ``ground_truth``: a dict of arrays, or
+    a callable returning one once the frames are written (for truth computed while rendering).
     """
     import cv2
 
@@ -286,6 +287,8 @@ def write_demo(root, *, task: str, fps: float, camera: Camera, keyframes, object
                 "camera": camera.to_json(), "rgb": "rgb", "depth": "depth",
                 "keyframes": [{"frame": int(k.frame), "label": k.label} for k in keyframes], "objects": meshes,
                 **(extra or {})}
+        if callable(ground_truth):
+            ground_truth = ground_truth()
         if ground_truth is not None:
             np.savez_compressed(tmp / "ground_truth.npz", **ground_truth)
         (tmp / "demo.json").write_text(json.dumps(meta, indent=2))

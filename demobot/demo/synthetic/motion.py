@@ -1,0 +1,206 @@
+"""The synthetic person's motion: wrist poses, finger postures and object poses per frame.
+
+The task's segments drive it. Per segment, by stage type:
+- reach: each acting hand moves to a pre-grasp pose above (or beside) its object, hand open;
+- grasp_and_lift: it closes on the object (the object is held from then on) and lifts it;
+- goal: held objects move to the segment's goal pose from the task's ``demo.goals`` (absolute, or
+  relative to another object's pose at the same keyframe); a segment whose label starts with
+  "release" opens the hand, lets go and lifts the hand away instead.
+Between key poses every track follows a minimum-jerk profile (rotations by slerp). The keyframe of a
+segment is its last frame; a short hold closes the demo.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+from scipy.spatial.transform import Rotation, Slerp
+
+from demobot.demo.format import Keyframe
+from demobot.demo.synthetic.postures import grasp_pose
+from demobot.errors import ConfigError
+from demobot.hands.mano import OpenSkeleton
+
+
+@dataclass
+class DemoScript:
+    fps: float = 30.0
+    durations: dict = field(default_factory=lambda: {"reach": 2.0, "grasp_and_lift": 2.5, "goal": 2.0,
+                                                     "start": 0.5, "hold": 0.5})
+    lift_height: float = 0.10
+    approach_clearance: float = 0.06  # pre-grasp: this far back from the grasp pose, along the palm normal
+    hand_start: dict = field(default_factory=dict)  # side -> wrist position, palm down, fingers +x
+    grasps: dict = field(default_factory=dict)  # object -> {fingers: [3], palm: [3], point: [3] (object frame)}
+    goals: dict = field(default_factory=dict)  # segment label -> object -> {pos, rpy, relative_to}
+
+
+def _pose(R, t) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, t
+    return T
+
+
+def _frame_from(fingers, palm) -> np.ndarray:
+    """Hand rotation with x along ``fingers`` and -z (the palm normal) along ``palm``."""
+    x = np.asarray(fingers, float)
+    x /= np.linalg.norm(x)
+    z = -np.asarray(palm, float)
+    z -= x * (z @ x)
+    if np.linalg.norm(z) < 1e-6:
+        raise ConfigError(f"demo.grasps: fingers {fingers} and palm {palm} must not be parallel")
+    z /= np.linalg.norm(z)
+    return np.stack([x, np.cross(z, x), z], 1)
+
+
+class _Track:
+    """Key values at frame indices, interpolated with minimum jerk (poses: slerp + lerp)."""
+
+    def __init__(self, first):
+        self.keys = [(0, first)]
+
+    def add(self, frame: int, value):
+        self.keys.append((frame, value))
+
+    def last(self):
+        return self.keys[-1][1]
+
+    def sample(self, T: int, is_pose: bool) -> np.ndarray:
+        out = []
+        keys = self.keys + [(T - 1, self.keys[-1][1])]
+        for (f0, v0), (f1, v1) in zip(keys[:-1], keys[1:]):
+            if f1 < f0:
+                raise ValueError(f"track keys go back in time: frame {f1} after {f0}")
+            for f in range(f0, f1):  # a key repeated at the same frame adds no frame
+                s = (f - f0) / (f1 - f0)
+                s = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
+                if is_pose:
+                    rots = Rotation.from_matrix(np.stack([v0[:3, :3], v1[:3, :3]]))
+                    out.append(_pose(Slerp([0, 1], rots)(s).as_matrix(), (1 - s) * v0[:3, 3] + s * v1[:3, 3]))
+                else:
+                    out.append((1 - s) * np.asarray(v0) + s * np.asarray(v1))
+        out.append(keys[-1][1])  # the last key's own frame
+        return np.stack(out[:T])
+
+
+def _grasp_geometry(layer: OpenSkeleton, side: str, width: float):
+    """Closure whose thumb-to-fingers span fits ``width``, and the grasp centre in the hand frame."""
+    f64 = dict(dtype=torch.float64)
+    eye, zero = torch.eye(3, **f64)[None], torch.zeros(1, 3, **f64)
+    best = None
+    for c in np.linspace(0.2, 1.0, 33):
+        kp = layer(torch.as_tensor(grasp_pose(c, side), **f64)[None], torch.zeros(1, 10, **f64), eye, zero)[0].numpy()
+        thumb, fingers = kp[4], kp[[8, 12]].mean(0)
+        span = np.linalg.norm(thumb - fingers)
+        err = abs(span - (width + 0.018))  # two finger pads of ~9 mm
+        if best is None or err < best[0]:
+            best = (err, c, (thumb + fingers) / 2)
+    return best[1], best[2]
+
+
+def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
+    """Per-frame motion of both hands and every object; ``assets``: object name -> ObjectAsset."""
+    fps = script.fps
+    side_of = {r.name: r.hand.replace("allegro_", "") for r in task.robots}
+    current = {}  # object pose at the latest key
+    for o in task.objects:
+        R = Rotation.from_euler("z", o.yaw).as_matrix()
+        current[o.name] = _pose(R, [o.pos[0], o.pos[1], task.table_height - assets[o.name].bottom])
+    initial = {n: p.copy() for n, p in current.items()}
+    hands = {}
+    for s in sorted(set(side_of.values())):
+        start = script.hand_start.get(s)
+        if start is None:
+            raise ConfigError(f"task '{task.task_name}': demo.hand_start.{s} is missing")
+        hands[s] = {"pose": _Track(_pose(np.eye(3), start)), "closure": _Track(0.0)}
+    grasp = {}  # object -> (closure, T_object_hand)
+    for o in task.objects:
+        if task.hands.get(o.name) is None:
+            continue
+        g = script.grasps.get(o.name, {})
+        side = side_of[task.hands[o.name]]
+        a = assets[o.name]
+        width = float(np.ptp(a.visual.vertices[:, :2], axis=0).min())
+        closure, centre = _grasp_geometry(layers[side], side, width)
+        R_oh = _frame_from(g.get("fingers", [1, 0, 0]), g.get("palm", [0, 0, -1]))
+        point = np.asarray(g.get("point", [0, 0, 0.6 * a.visual.bounds[1, 2]]), float)
+        grasp[o.name] = (closure, _pose(R_oh, point - R_oh @ centre))
+    holds = []  # [object, side, T_hand_object, first frame, last frame]
+    open_hold = {}
+
+    def key(s, f, pose=None, closure=None):
+        hands[s]["pose"].add(f, hands[s]["pose"].last() if pose is None else pose)
+        hands[s]["closure"].add(f, hands[s]["closure"].last() if closure is None else closure)
+
+    frame = int(round(script.durations.get("start", 0.5) * fps))
+    keyframes = []
+    for seg in task.segments:
+        dur = int(round(script.durations[seg.stage] * fps))
+        end = frame + dur
+        acting = {n: side_of[task.hands[n]] for n in seg.objects}
+        for s in set(acting.values()):
+            key(s, frame)
+        if seg.stage == "reach":
+            for n, s in acting.items():
+                pre = current[n] @ grasp[n][1]
+                pre[:3, 3] += pre[:3, 2] * script.approach_clearance  # back off along the back of the hand
+                key(s, end, pre, 0.0)
+        elif seg.stage == "grasp_and_lift":
+            mid, close = frame + int(0.4 * dur), frame + int(0.6 * dur)
+            for n, s in acting.items():
+                closure, T_oh = grasp[n]
+                at = current[n] @ T_oh
+                key(s, mid, at, 0.0)
+                key(s, close, at, closure)
+                open_hold[n] = [n, s, np.linalg.inv(T_oh), close]
+                up = at.copy()
+                up[2, 3] += script.lift_height
+                key(s, end, up)
+                current[n] = up @ open_hold[n][2]
+        elif seg.label.startswith("release"):
+            let_go = frame + int(0.4 * dur)
+            for n, s in acting.items():
+                key(s, let_go, closure=0.0)
+                if n in open_hold:
+                    holds.append(open_hold.pop(n) + [let_go])
+                up = hands[s]["pose"].last().copy()
+                up[2, 3] += script.lift_height
+                key(s, end, up)
+        else:
+            goals = script.goals.get(seg.label)
+            if goals is None:
+                raise ConfigError(f"task '{task.task_name}': demo.goals has no entry for segment '{seg.label}'")
+            targets = {}
+            for n in sorted(seg.objects, key=lambda n: "relative_to" in goals.get(n, {})):
+                gcfg = goals.get(n)
+                if gcfg is None:
+                    raise ConfigError(f"task '{task.task_name}': demo.goals.{seg.label} has no pose for '{n}'")
+                T = _pose(Rotation.from_euler("xyz", gcfg.get("rpy", [0, 0, 0])).as_matrix(), gcfg["pos"])
+                ref = gcfg.get("relative_to")
+                targets[n] = (targets.get(ref, current.get(ref)) @ T) if ref is not None else T
+            for n, s in acting.items():
+                if n not in open_hold:
+                    raise ConfigError(f"task '{task.task_name}': segment '{seg.label}' moves '{n}', which is not held")
+                key(s, end, targets[n] @ np.linalg.inv(open_hold[n][2]))
+                current[n] = targets[n]
+        keyframes.append(Keyframe(end, seg.label))
+        frame = end
+    T = frame + int(round(script.durations.get("hold", 0.5) * fps)) + 1
+    holds += [h + [T - 1] for h in open_hold.values()]
+
+    out_hands = {}
+    for s, tr in hands.items():
+        poses = tr["pose"].sample(T, True)
+        closure = tr["closure"].sample(T, False)
+        out_hands[s] = {"R": poses[:, :3, :3], "t": poses[:, :3, 3], "closure": closure,
+                        "theta": np.stack([grasp_pose(c, s) for c in closure])}
+    out_objects = {}
+    for n, pose0 in initial.items():
+        poses = np.repeat(pose0[None], T, 0)
+        for obj, s, T_ho, f0, f1 in sorted((h for h in holds if h[0] == n), key=lambda h: h[3]):
+            wrist = np.concatenate([np.concatenate([out_hands[s]["R"], out_hands[s]["t"][..., None]], 2),
+                                    np.tile([[[0, 0, 0, 1.0]]], (T, 1, 1))], 1)
+            poses[f0:f1 + 1] = wrist[f0:f1 + 1] @ T_ho
+            poses[f1 + 1:] = poses[f1]
+        out_objects[n] = poses
+    return {"fps": fps, "num_frames": T, "hands": out_hands, "objects": out_objects, "keyframes": keyframes}

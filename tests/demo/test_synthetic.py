@@ -1,0 +1,80 @@
+"""The synthetic demo: rendered frames agree with the ground truth it writes."""
+import numpy as np
+import pytest
+
+from demobot.demo.format import open_demo
+from demobot.demo.synthetic.generate import generate_demo, project
+
+FAST = {"durations": {"start": 0.2, "reach": 0.4, "grasp_and_lift": 0.6, "goal": 0.4, "hold": 0.1}}
+
+
+@pytest.fixture(scope="module")
+def sync_demo(sync_task, tmp_path_factory):
+    cfg = {**sync_task.demo, **FAST, "camera": {**sync_task.demo["camera"], "width": 320, "height": 240, "fy": 300.0}}
+    return open_demo(generate_demo(sync_task, tmp_path_factory.mktemp("d") / "sync", cfg, progress=False))
+
+
+def test_keyframes_follow_the_task_segments(sync_demo, sync_task):
+    assert [k.label for k in sync_demo.keyframes] == [s.label for s in sync_task.segments]
+    assert sync_demo.source == "synthetic" and sync_demo.num_frames == sync_demo.keyframes[-1].frame + 4
+
+
+def test_depth_agrees_with_the_ground_truth_object_poses(sync_demo):
+    gt = sync_demo.ground_truth()
+    K, T_wc = sync_demo.camera.K, sync_demo.camera.T_world_cam
+    for f in (0, sync_demo.num_frames - 1):
+        depth = sync_demo.depth(f)
+        for name in ("peg", "base"):
+            T = gt[f"object_{name}"][f]
+            top = T[:3, :3] @ np.array([0, 0, 0.03]) + T[:3, 3]  # a point inside the lower part of the object
+            uv, z = project(K, T_wc, top)
+            u, v = np.round(uv).astype(int)
+            # the surface seen at that pixel lies within the object's radius in front of the point
+            assert 0 < z - depth[v, u] < 0.045, (name, f, z, depth[v, u])
+
+
+def test_hand_joints_project_onto_skin_coloured_pixels(sync_demo):
+    gt = sync_demo.ground_truth()
+    f = 0  # both hands open in the air
+    rgb = sync_demo.rgb(f).astype(int)
+    for side in ("left", "right"):
+        uv = np.round(gt[f"{side}_joints2d"][f]).astype(int)
+        vis = gt[f"{side}_visible"][f]
+        assert vis.sum() >= 15
+        colours = rgb[uv[vis, 1], uv[vis, 0]]
+        skin = (colours[:, 0] > colours[:, 2] + 30) & (colours[:, 0] > 120)
+        assert skin.mean() > 0.8, colours
+
+
+def test_held_objects_move_with_their_hand(sync_demo):
+    gt = sync_demo.ground_truth()
+    lift = [k.frame for k in sync_demo.keyframes if k.label == "lift"][0]
+    end = sync_demo.num_frames - 1
+    for side, obj in (("right", "peg"), ("left", "base")):
+        def rel(f):
+            wrist = np.eye(4)
+            wrist[:3, :3], wrist[:3, 3] = gt[f"{side}_R"][f], gt[f"{side}_t"][f]
+            return np.linalg.inv(wrist) @ gt[f"object_{obj}"][f]
+        assert np.abs(rel(lift) - rel(end)).max() < 1e-9
+    assert gt["object_peg"][end][2, 3] > gt["object_peg"][0][2, 3] + 0.2  # lifted into the air
+
+
+@pytest.mark.parametrize("task_name", ["sync", "async", "single_one_step", "single_multi_step"])
+def test_every_task_has_a_demo_script_that_reaches_its_goals(task_name, builtin):
+    from demobot.demo.synthetic.motion import DemoScript, build_motion
+    from demobot.hands.mano import OpenSkeleton
+    from demobot.objects import make_object
+    from demobot.tasks.registry import TASK
+    from tests.conftest import task_config
+
+    task = TASK.build(task_config(task_name))
+    cfg = {k: v for k, v in task.demo.items() if k != "camera"}
+    assets = {o.name: make_object(o.name, o.shape, **o.params) for o in task.objects}
+    sides = sorted({r.hand.replace("allegro_", "") for r in task.robots})
+    m = build_motion(task, assets, DemoScript(**cfg), {s: OpenSkeleton(s) for s in sides})
+    assert [k.label for k in m["keyframes"]] == [s.label for s in task.segments]
+    last = m["keyframes"][-1].frame
+    goal = task.demo["goals"]["insert"]
+    moved = next(n for n, g in goal.items() if 'relative_to' in g)
+    rel = np.linalg.inv(m["objects"][goal[moved]["relative_to"]][last]) @ m["objects"][moved][last]
+    assert np.allclose(rel[:3, 3], goal[moved]["pos"], atol=1e-9)  # inserted at the demo's last keyframe
