@@ -6,6 +6,7 @@ defaults:
   - reset: success_gated
   - reward_term: [reach, grasp, goal, reach_bonus, lift_bonus, goal_bonus]
   - curriculum: [goal_threshold, pre_grasp]
+  - hand_estimator: synthetic
   - pose_refiner: none
   - arm_ik: dls
   - segmenter: keyframe
@@ -31,6 +32,20 @@ demo:                 # stage `demo`: the task's synthetic demonstration folder 
   dir: outputs/demos/${oc.select:task.task_name,no_task}
   overwrite: false    # regenerate even when the folder matches the task's demo script
   script_overrides: null  # e.g. {durations: {reach: 1.0, ...}} for a shorter demo
+
+alignment:            # report eq. 1 (demobot/hands/alignment.py)
+  iters: 300
+  lr: 0.01
+  w_prior: 1.0        # stay near the estimated articulation
+  w_smooth: 10.0      # temporal smoothness
+  robust_px: 20.0     # Geman-McClure scale of the 2D term
+  w_depth: 1000.0     # RGB-D term; 0 = eq. 1 alone
+  flesh: 0.01         # m, a joint lies this far behind the skin it is seen on
+
+mano:
+  model_dir: null     # folder with your MANO_RIGHT.pkl / MANO_LEFT.pkl; null = the open skeleton
+  use_pca: false
+  ncomps: 45
 
 plugins:
   modules: []         # extra modules to import, e.g. [plugins.upright] for the example in plugins/

@@ -38,7 +38,7 @@ BUILTIN_MODULES = (
     "demobot.curricula.goal_threshold", "demobot.curricula.pre_grasp",
     "demobot.tasks.assembly",
     "demobot.segment.keyframe",
-    "demobot.objects.refine_none",
+    "demobot.objects.refine_none", "demobot.hands.synthetic",
     "demobot.retarget.arm_dls",
 )
 ENTRY_POINT_GROUP = "demobot.plugins"

@@ -2,17 +2,7 @@
 import numpy as np
 import pytest
 
-from demobot.demo.format import open_demo
-from demobot.demo.synthetic.generate import generate_demo, project
-
-FAST = {"durations": {"start": 0.2, "reach": 0.4, "grasp_and_lift": 0.6, "goal": 0.4, "hold": 0.1}}
-
-
-@pytest.fixture(scope="module")
-def sync_demo(sync_task, tmp_path_factory):
-    cfg = {**sync_task.demo, **FAST, "camera": {**sync_task.demo["camera"], "width": 320, "height": 240, "fy": 300.0}}
-    return open_demo(generate_demo(sync_task, tmp_path_factory.mktemp("d") / "sync", cfg, progress=False))
-
+from demobot.demo.synthetic.generate import project
 
 def test_keyframes_follow_the_task_segments(sync_demo, sync_task):
     assert [k.label for k in sync_demo.keyframes] == [s.label for s in sync_task.segments]

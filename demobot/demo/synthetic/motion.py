@@ -30,9 +30,13 @@ class DemoScript:
                                                      "start": 0.5, "hold": 0.5})
     lift_height: float = 0.10
     approach_clearance: float = 0.06  # pre-grasp: this far back from the grasp pose, along the palm normal
+    palm_gap: float = 0.015  # palm surface to object, along the palm normal, when grasping
     hand_start: dict = field(default_factory=dict)  # side -> wrist position, palm down, fingers +x
     grasps: dict = field(default_factory=dict)  # object -> {fingers: [3], palm: [3], point: [3] (object frame)}
     goals: dict = field(default_factory=dict)  # segment label -> object -> {pos, rpy, relative_to}
+
+
+_PALM_CENTRE = np.array([0.045, 0.0, -0.013])  # palm surface centre in the hand frame (open skeleton)
 
 
 def _pose(R, t) -> np.ndarray:
@@ -124,7 +128,12 @@ def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
         closure, centre = _grasp_geometry(layers[side], side, width)
         R_oh = _frame_from(g.get("fingers", [1, 0, 0]), g.get("palm", [0, 0, -1]))
         point = np.asarray(g.get("point", [0, 0, 0.6 * a.visual.bounds[1, 2]]), float)
-        grasp[o.name] = (closure, _pose(R_oh, point - R_oh @ centre))
+        t_oh = point - R_oh @ centre
+        # keep the palm out of the object: its centre lies a gap beyond the object along the back of the hand
+        back = R_oh[:, 2]
+        palm_centre = t_oh + R_oh @ _PALM_CENTRE
+        need = float(np.max(a.visual.vertices @ back)) + script.palm_gap - float(palm_centre @ back)
+        grasp[o.name] = (closure, _pose(R_oh, t_oh + back * max(0.0, need)))
     holds = []  # [object, side, T_hand_object, first frame, last frame]
     open_hold = {}
 

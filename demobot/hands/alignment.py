@@ -1,0 +1,139 @@
+"""Alignment (report eq. 1): re-fit each hand's MANO parameters to the calibrated camera.
+
+The estimator's 3D hand is defined under its own intrinsics K_hat. Starting from it, with the depth
+first rescaled by f/f_hat (the analytic part of the correction), we minimise over all frames jointly
+
+    sum_t sum_j c_tj rho(|| pi(K, MANO(theta_t, beta, R_t, t_t))_j - J2d_tj ||)       (eq. 1)
+    + w_prior  sum_t ||theta_t - theta_hat_t||^2          (stay near the estimated articulation)
+    + w_smooth sum_t ||x_t - x_{t-1}||^2                   (temporal smoothness of theta, R, t)
+
+with rho the Geman-McClure robust loss (scale ``robust_px``) and beta shared by all frames. A 2D fit
+leaves each hand's depth along the viewing ray loosely determined, so where the demo has depth we add
+
+    + w_depth sum_tj rho(Z_tj - (D_t(J2d_tj) + flesh))                               (RGB-D term)
+
+the depth image read at the detected joints, a joint lying ``flesh`` behind the skin it is seen on. Frames
+where the estimator found no hand are filled by interpolation between their valid neighbours (slerp
+for R) and reported. The result is returned in the world frame.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from scipy.spatial.transform import Rotation, Slerp
+
+from demobot.hands.mano import HandLayer
+from demobot.hands.track import HandTrack
+
+
+@dataclass
+class AlignmentResult:
+    track: HandTrack  # world frame
+    joints3d: np.ndarray  # [T,21,3] world
+    interpolated: np.ndarray  # [T] bool: frames filled between valid neighbours
+    reprojection_px: float  # median over valid frames and joints after the fit
+    iterations: int
+
+
+def _interpolate(track: HandTrack) -> tuple[HandTrack, np.ndarray]:
+    valid = track.valid
+    if not valid.any():
+        raise ValueError(f"hand '{track.side}': the estimator found it in no frame")
+    T = len(valid)
+    idx = np.flatnonzero(valid)
+    frames = np.arange(T)
+    fill = ~valid
+    out = {}
+    for name in ("theta", "beta", "t"):
+        a = getattr(track, name).reshape(T, -1)
+        out[name] = np.stack([np.interp(frames, idx, a[idx, k]) for k in range(a.shape[1])], 1).reshape(
+            getattr(track, name).shape)
+    if len(idx) > 1:
+        slerp = Slerp(idx, Rotation.from_matrix(track.R[idx]))
+        R = slerp(np.clip(frames, idx[0], idx[-1])).as_matrix()
+    else:
+        R = np.repeat(track.R[idx[:1]], T, 0)
+    t2 = track.joints2d.copy()
+    return HandTrack(side=track.side, theta=out["theta"], beta=out["beta"], R=R, t=out["t"], K_hat=track.K_hat,
+                     joints2d=t2, valid=valid, conf=track.conf, frame=track.frame, info=dict(track.info)), fill
+
+
+def _gmof(r2: torch.Tensor, sigma: float) -> torch.Tensor:
+    return r2 / (r2 + sigma ** 2) * sigma ** 2
+
+
+def depth_at_joints(demo, track: HandTrack) -> np.ndarray:
+    """The demo's depth (m) at each detected 2D joint [T,21]; 0 where invalid or outside the image."""
+    out = np.zeros(track.joints2d.shape[:2])
+    W, H = demo.camera.width, demo.camera.height
+    for f in np.flatnonzero(track.valid):
+        d = demo.depth(int(f))
+        uv = np.round(track.joints2d[f]).astype(int)
+        inside = (uv[:, 0] >= 0) & (uv[:, 0] < W) & (uv[:, 1] >= 0) & (uv[:, 1] < H)
+        out[f, inside] = d[uv[inside, 1], uv[inside, 0]]
+    return out
+
+
+def align_hand(track: HandTrack, layer: HandLayer, K: np.ndarray, T_world_cam: np.ndarray, iters: int = 300,
+               lr: float = 0.01, w_prior: float = 1.0, w_smooth: float = 10.0, robust_px: float = 20.0,
+               depth: np.ndarray | None = None, w_depth: float = 1000.0, flesh: float = 0.01,
+               robust_m: float = 0.03) -> AlignmentResult:
+    track, filled = _interpolate(track)
+    T = len(track)
+    f64 = dict(dtype=torch.float64)
+    K_t = torch.as_tensor(K, **f64)
+    # the analytic part: a hand seen through K_hat at depth z appears, through K, at z * f / f_hat
+    scale = K[1, 1] / track.K_hat[:, 1, 1]
+    t0 = track.t.copy()
+    t0[:, 2] *= scale
+    theta_hat = torch.as_tensor(track.theta, **f64)
+    theta = theta_hat.clone().requires_grad_(True)
+    beta = torch.as_tensor(np.median(track.beta[track.valid], 0), **f64).requires_grad_(True)
+    rot = torch.zeros(T, 3, **f64, requires_grad=True)  # axis-angle correction of R
+    t = torch.as_tensor(t0, **f64).requires_grad_(True)
+    R0 = torch.as_tensor(track.R, **f64)
+    j2d = torch.as_tensor(track.joints2d, **f64)
+    w = torch.as_tensor(track.conf * track.valid[:, None], **f64)
+    if depth is not None:
+        d_obs = torch.as_tensor(depth, **f64) + flesh
+        w_d = torch.as_tensor((depth > 0) & track.valid[:, None], **f64) * w
+    from demobot.hands.mano import axis_angle_to_matrix
+
+    opt = torch.optim.Adam([theta, beta, rot, t], lr=lr)
+    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, iters)
+
+    def joints_cam():
+        R = axis_angle_to_matrix(rot) @ R0
+        return layer(theta, beta.expand(T, -1), R, t)
+
+    for _ in range(iters):
+        opt.zero_grad()
+        X = joints_cam()
+        uv = X @ K_t.T
+        uv = uv[..., :2] / uv[..., 2:3].clamp(min=1e-3)
+        r2 = ((uv - j2d) ** 2).sum(-1)
+        loss = (w * _gmof(r2, robust_px)).sum() / w.sum().clamp(min=1)
+        if depth is not None:
+            loss = loss + w_depth * (w_d * _gmof((X[..., 2] - d_obs) ** 2, robust_m)).sum() / w_d.sum().clamp(min=1)
+        loss = loss + w_prior * ((theta - theta_hat) ** 2).sum(-1).mean()
+        for x in (theta, rot, t * 10):  # t in decimetres so all terms weigh alike
+            loss = loss + w_smooth * ((x[1:] - x[:-1]) ** 2).sum(-1).mean()
+        loss.backward()
+        opt.step()
+        sched.step()
+    with torch.no_grad():
+        X = joints_cam()
+        uv = X @ K_t.T
+        uv = uv[..., :2] / uv[..., 2:3]
+        err = torch.linalg.norm(uv - j2d, dim=-1)[torch.as_tensor(track.valid)]
+        R_cam = (axis_angle_to_matrix(rot) @ R0).numpy()
+        Rw, tw = T_world_cam[:3, :3], T_world_cam[:3, 3]
+        joints_world = X.numpy() @ Rw.T + tw
+        out = HandTrack(side=track.side, theta=theta.detach().numpy(), beta=np.repeat(beta.detach().numpy()[None], T, 0),
+                        R=Rw @ R_cam, t=t.detach().numpy() @ Rw.T + tw, K_hat=np.repeat(K[None], T, 0),
+                        joints2d=track.joints2d, valid=track.valid, conf=track.conf, frame="world",
+                        info={**track.info, "aligned": True})
+    return AlignmentResult(track=out, joints3d=joints_world, interpolated=filled,
+                           reprojection_px=float(err.median()) if err.numel() else float("nan"), iterations=iters)
