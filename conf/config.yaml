@@ -8,6 +8,7 @@ defaults:
   - curriculum: [goal_threshold, pre_grasp]
   - hand_estimator: synthetic
   - pose_refiner: none
+  - retargeter: fingertip_ik
   - arm_ik: dls
   - segmenter: keyframe
   - _self_

@@ -39,7 +39,7 @@ BUILTIN_MODULES = (
     "demobot.tasks.assembly",
     "demobot.segment.keyframe",
     "demobot.objects.refine_none", "demobot.hands.synthetic",
-    "demobot.retarget.arm_dls",
+    "demobot.retarget.arm_dls", "demobot.retarget.hand_ik",
 )
 ENTRY_POINT_GROUP = "demobot.plugins"
 _loaded: set[str] = set()
