@@ -7,6 +7,7 @@ defaults:
   - reward_term: [reach, grasp, goal, reach_bonus, lift_bonus, goal_bonus]
   - curriculum: [goal_threshold, pre_grasp]
   - hand_estimator: synthetic
+  - object_estimator: icp
   - pose_refiner: none
   - retargeter: fingertip_ik
   - arm_ik: dls

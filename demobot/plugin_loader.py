@@ -38,7 +38,8 @@ BUILTIN_MODULES = (
     "demobot.curricula.goal_threshold", "demobot.curricula.pre_grasp",
     "demobot.tasks.assembly",
     "demobot.segment.keyframe",
-    "demobot.objects.refine_none", "demobot.hands.synthetic",
+    "demobot.objects.refine_none", "demobot.objects.icp", "demobot.objects.foundationpose_import",
+    "demobot.hands.synthetic",
     "demobot.retarget.arm_dls", "demobot.retarget.hand_ik",
 )
 ENTRY_POINT_GROUP = "demobot.plugins"

@@ -24,6 +24,7 @@ class ObjectAsset:
     axis_symmetric: bool
     density: float = 500.0  # kg/m^3 (PLA prints at ~20 % infill weigh about this)
     params: dict = field(default_factory=dict)
+    axis: np.ndarray | None = None  # [2,3] object frame: the shaft (bottom, top) or the hole (floor, mouth)
 
     @property
     def visual(self) -> trimesh.Trimesh:
@@ -51,7 +52,8 @@ def _cylinder(radius: float, length: float, sections: int = 24) -> trimesh.Trime
 
 def peg(name: str, radius: float = 0.012, length: float = 0.10, **kw) -> ObjectAsset:
     _positive(name, radius=radius, length=length)
-    return ObjectAsset(name, [_cylinder(radius, length)], _axis_keypoints(length), True, **kw)
+    return ObjectAsset(name, [_cylinder(radius, length)], _axis_keypoints(length), True,
+                       axis=np.array([[0, 0, 0], [0, 0, length]], float), **kw)
 
 
 def handle(name: str, radius: float = 0.012, length: float = 0.10, grip_size=(0.10, 0.03, 0.03), **kw) -> ObjectAsset:
@@ -59,7 +61,8 @@ def handle(name: str, radius: float = 0.012, length: float = 0.10, grip_size=(0.
     _positive(name, radius=radius, length=length)
     grip = trimesh.creation.box(extents=grip_size)
     grip.apply_translation([0, 0, length + grip_size[2] / 2])
-    return ObjectAsset(name, [_cylinder(radius, length), grip], _axis_keypoints(length + grip_size[2]), True, **kw)
+    return ObjectAsset(name, [_cylinder(radius, length), grip], _axis_keypoints(length + grip_size[2]), True,
+                       axis=np.array([[0, 0, 0], [0, 0, length]], float), **kw)
 
 
 def base_with_hole(
@@ -92,7 +95,8 @@ def base_with_hole(
         xy = np.array(pts)
         verts = np.concatenate([np.c_[xy, np.full(len(xy), floor)], np.c_[xy, np.full(len(xy), sz)]])
         pieces.append(trimesh.convex.convex_hull(verts))
-    return ObjectAsset(name, pieces, _box_corners(size), False, params={"hole_radius": r, "hole_top": sz}, **kw)
+    return ObjectAsset(name, pieces, _box_corners(size), False, params={"hole_radius": r, "hole_top": sz},
+                       axis=np.array([[0, 0, floor], [0, 0, sz]], float), **kw)
 
 
 def _ray_to_box(angle: float, half: np.ndarray) -> np.ndarray:

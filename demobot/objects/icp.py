@@ -1,0 +1,150 @@
+"""``object_estimator=icp``: track each known mesh in the depth images by ICP (offline, no model weights).
+
+Per frame, the depth image is back-projected to the world; points on or below the table top and
+skin-coloured pixels and points near the aligned hand skeleton (the hands) are dropped; each remaining point is given to the object whose
+mesh (at its previous pose) is nearest, if within ``assign_radius``. Each object's points are then
+registered to points sampled on its mesh with trimesh's ICP, starting from the previous pose; the
+first frame starts from the task's initial layout (the task file's object positions). A frame whose
+fitness (share of points within ``inlier`` of the mesh) falls below ``min_fitness``, or with fewer
+than ``min_points`` points, is lost: the previous pose is held, the frame is marked invalid and
+the next frame tries again from there (recovery). Poses are returned in the camera frame.
+"""
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import trimesh
+from scipy.spatial import cKDTree
+from tqdm import tqdm
+
+from demobot.objects.registry import OBJECT_ESTIMATOR
+from demobot.objects.track import ObjectTrack
+
+
+def backproject(depth: np.ndarray, K: np.ndarray, stride: int = 2) -> tuple[np.ndarray, np.ndarray]:
+    """Camera-frame points [N,3] of valid pixels on a grid of ``stride``, and their (v, u) indices."""
+    v, u = np.mgrid[0:depth.shape[0]:stride, 0:depth.shape[1]:stride]
+    z = depth[v, u]
+    ok = z > 0
+    u, v, z = u[ok], v[ok], z[ok]
+    x = (u - K[0, 2]) * z / K[0, 0]
+    y = (v - K[1, 2]) * z / K[1, 1]
+    return np.stack([x, y, z], 1), np.stack([v, u], 1)
+
+
+def skin_mask(rgb: np.ndarray) -> np.ndarray:
+    """A broad HSV skin-tone rule (the hands' pixels), [H,W] bool."""
+    hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV)
+    h, s, v = hsv[..., 0], hsv[..., 1], hsv[..., 2]
+    return (h <= 30) & (s >= 25) & (s <= 190) & (v >= 90)
+
+
+# OpenPose bones (parent, child) of the 21 keypoints
+_BONES = [(0, 1), (1, 2), (2, 3), (3, 4)] + [(0, b) for b in (5, 9, 13, 17)] + \
+    [(b + k, b + k + 1) for b in (5, 9, 13, 17) for k in range(3)]
+
+
+def _densify(kp: np.ndarray, per_bone: int = 4) -> np.ndarray:
+    """Points along every bone of hands [H,21,3], so that a radius around them covers the fingers."""
+    s = np.linspace(0, 1, per_bone)[:, None, None]
+    a, b = kp[:, [p for p, _ in _BONES]], kp[:, [c for _, c in _BONES]]
+    return (a[None] + s[..., None] * (b - a)[None]).reshape(-1, 3)
+
+
+def _hand_frame(kp: np.ndarray) -> np.ndarray:
+    """A rigid frame on the palm of one hand's keypoints [21,3]: wrist, along the fingers, across the palm."""
+    a = kp[9] - kp[0]
+    a /= np.linalg.norm(a)
+    c = kp[5] - kp[13]
+    c -= a * (c @ a)
+    c /= np.linalg.norm(c)
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = np.stack([a, c, np.cross(a, c)], 1), kp[0]
+    return T
+
+
+def _carrier(hands: np.ndarray, centre: np.ndarray, radius: float = 0.10) -> int | None:
+    """Index of the hand whose fingertips surround ``centre`` (within ``radius`` of their centroid)."""
+    d = [np.linalg.norm(h[[4, 8, 12, 16, 20]].mean(0) - centre) for h in hands]
+    k = int(np.argmin(d))
+    return k if d[k] < radius else None
+
+
+@OBJECT_ESTIMATOR.register("icp")
+class DepthICP:
+    def __init__(self, stride: int = 2, mesh_points: int = 1500, inlier: float = 0.006, iters: int = 30,
+                 min_fitness: float = 0.6, min_points: int = 12, assign_radius: float = 0.03, table_margin: float = 0.004,
+                 max_points: int = 1500, hand_radius: float = 0.02, seed: int = 0):
+        self.stride, self.mesh_points, self.inlier, self.iters = stride, mesh_points, inlier, iters
+        self.min_fitness, self.min_points, self.assign_radius = min_fitness, min_points, assign_radius
+        self.table_margin, self.max_points, self.seed = table_margin, max_points, seed
+        self.hand_radius = hand_radius
+
+    def estimate(self, demo, init_poses: dict | None = None, table_top: float | None = None,
+                 hand_joints: np.ndarray | None = None) -> dict[str, ObjectTrack]:
+        """``init_poses``: object -> [4,4] world pose in the first frame (the task's initial layout);
+        ``hand_joints``: [T,H,21,3] world keypoints of the (aligned) hands, whose flesh is removed."""
+        if not init_poses:
+            raise ValueError("object_estimator=icp needs the objects' initial poses (the task's layout)")
+        rng = np.random.default_rng(self.seed)
+        K, T_wc = demo.camera.K, demo.camera.T_world_cam
+        T_cw = np.linalg.inv(T_wc)
+        names = list(demo.objects)
+        samples = {n: np.asarray(trimesh.sample.sample_surface(demo.mesh(n), self.mesh_points, seed=self.seed)[0])
+                   for n in names}
+        trees = {n: cKDTree(samples[n]) for n in names}
+        pose = {n: np.asarray(init_poses[n], float) for n in names}
+        prev = dict(pose)
+        valid_prev = {n: False for n in names}
+        out = {n: np.zeros((demo.num_frames, 4, 4)) for n in names}
+        valid = {n: np.zeros(demo.num_frames, bool) for n in names}
+        fitness = {n: np.zeros(demo.num_frames) for n in names}
+        top = table_top if table_top is not None else min(p[2, 3] for p in pose.values())
+        for i in tqdm(range(demo.num_frames), desc="object ICP", unit="frame", disable=demo.num_frames < 30):
+            pc, vu = backproject(demo.depth(i), K, self.stride)
+            skin = skin_mask(demo.rgb(i))[vu[:, 0], vu[:, 1]]
+            pw = pc @ T_wc[:3, :3].T + T_wc[:3, 3]
+            keep = (pw[:, 2] > top + self.table_margin) & ~skin
+            pw = pw[keep]
+            if hand_joints is not None and len(pw):
+                bones = _densify(hand_joints[i].reshape(-1, 21, 3))
+                pw = pw[cKDTree(bones).query(pw)[0] > self.hand_radius]
+            # predict: an object near a hand moves with that hand (this is also how a lost object that is
+            # being carried is found again); otherwise constant velocity
+            guess = {}
+            for n in names:
+                centre = pose[n][:3, :3] @ samples[n].mean(0) + pose[n][:3, 3]
+                carried = None if hand_joints is None or i == 0 else _carrier(hand_joints[i - 1], centre)
+                if carried is not None:
+                    H0, H1 = _hand_frame(hand_joints[i - 1][carried]), _hand_frame(hand_joints[i][carried])
+                    guess[n] = H1 @ np.linalg.inv(H0) @ pose[n]
+                else:
+                    guess[n] = pose[n] @ (np.linalg.inv(prev[n]) @ pose[n]) if valid_prev[n] else pose[n]
+            dist = np.stack([trees[n].query((pw - guess[n][:3, 3]) @ guess[n][:3, :3])[0] for n in names], 1)
+            owner = np.argmin(dist, 1)
+            near = dist[np.arange(len(pw)), owner] < self.assign_radius
+            for k, n in enumerate(names):
+                pts = pw[near & (owner == k)]
+                if len(pts) > self.max_points:
+                    pts = pts[rng.choice(len(pts), self.max_points, replace=False)]
+                ok = False
+                if len(pts) >= self.min_points:
+                    M = np.linalg.inv(guess[n])
+                    for keep_within in (None, 2 * self.inlier):  # then again on the inliers only (trimmed)
+                        if keep_within is not None:
+                            d_in = trees[n].query(pts @ M[:3, :3].T + M[:3, 3])[0]
+                            if (d_in < keep_within).sum() >= self.min_points:
+                                pts = pts[d_in < keep_within]
+                        M, _, _ = trimesh.registration.icp(pts, samples[n], initial=M, threshold=1e-6,
+                                                           max_iterations=self.iters)
+                    local = pts @ M[:3, :3].T + M[:3, 3]
+                    fit = float(np.mean(trees[n].query(local)[0] < self.inlier))
+                    fitness[n][i] = fit
+                    if fit >= self.min_fitness:
+                        prev[n], pose[n], ok = pose[n], np.linalg.inv(M), True
+                if not ok:  # lost: hold the prediction, the next frame searches from there
+                    prev[n], pose[n] = pose[n], guess[n]
+                valid[n][i] = ok
+                valid_prev[n] = ok and i > 0 and valid[n][i - 1]
+                out[n][i] = T_cw @ pose[n]
+        return {n: ObjectTrack(poses=out[n], valid=valid[n], frame="camera") for n in names}
