@@ -8,7 +8,7 @@ defaults:
   - curriculum: [goal_threshold, pre_grasp]
   - hand_estimator: synthetic
   - object_estimator: icp
-  - pose_refiner: none
+  - pose_refiner: peg_hole
   - retargeter: fingertip_ik
   - arm_ik: dls
   - segmenter: keyframe

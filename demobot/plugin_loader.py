@@ -38,7 +38,7 @@ BUILTIN_MODULES = (
     "demobot.curricula.goal_threshold", "demobot.curricula.pre_grasp",
     "demobot.tasks.assembly",
     "demobot.segment.keyframe",
-    "demobot.objects.refine_none", "demobot.objects.icp", "demobot.objects.foundationpose_import",
+    "demobot.objects.refine_none", "demobot.objects.refine_peg_hole", "demobot.objects.icp", "demobot.objects.foundationpose_import",
     "demobot.hands.synthetic",
     "demobot.retarget.arm_dls", "demobot.retarget.hand_ik",
 )

@@ -23,6 +23,7 @@ segments:
   - {label: pre_insert, stage: goal, objects: [handle]}
   - {label: insert, stage: goal, objects: [handle]}
 bonuses: [switch]
+assembly: {peg: handle, hole: base, from: pre_insert, inserted: insert}  # where pose_refiner=peg_hole applies
 switch_segment: 5
 demo:
   fps: 30

@@ -15,6 +15,7 @@ segments:
   - {label: align, stage: goal, objects: [peg]}
   - {label: insert, stage: goal, objects: [peg]}
 bonuses: []
+assembly: {peg: peg, hole: base, from: insert, inserted: insert}  # where pose_refiner=peg_hole applies
 demo:
   fps: 30
   durations: {start: 0.5, reach: 2.0, grasp_and_lift: 2.5, goal: 2.0, hold: 0.5}

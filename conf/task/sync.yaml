@@ -16,6 +16,7 @@ segments:
   - {label: pre_insert, stage: goal, objects: [base, peg]}
   - {label: insert, stage: goal, objects: [base, peg]}
 bonuses: [sync]
+assembly: {peg: peg, hole: base, from: pre_insert, inserted: insert}  # where pose_refiner=peg_hole applies
 # The synthetic demonstration (stage demo): where the person's hands start, how they hold each object
 # (hand axes in the object frame, grasp point) and each goal segment's object poses.
 demo:

@@ -6,5 +6,5 @@ from demobot.objects.registry import POSE_REFINER
 
 @POSE_REFINER.register("none")
 class NoRefinement:
-    def refine(self, tracks, task):
+    def refine(self, tracks, task, keyframes=None):
         return {name: copy.deepcopy(t) for name, t in tracks.items()}

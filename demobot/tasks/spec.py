@@ -31,6 +31,7 @@ class TaskSpec:
     bonuses: list[str] = field(default_factory=list)  # task-specific bonuses: "sync", "switch"
     switch_segment: int | None = None  # async: the segment whose start is the switch phase
     demo: dict = field(default_factory=dict)  # the synthetic demonstration's script (stage demo)
+    assembly: dict = field(default_factory=dict)  # {peg, hole, from, inserted}: for pose_refiner=peg_hole
     physics: Physics = field(default_factory=Physics)
     table_height: float = 0.75
 
@@ -59,7 +60,7 @@ def _require(cfg: dict, key: str, where: str):
 def build_task_spec(task_name: str, robots: list, objects: list, segments: list | None = None,
                     bonuses: list | None = None, physics: dict | None = None,
                     table_height: float = 0.75, switch_segment: int | None = None,
-                    demo: dict | None = None) -> TaskSpec:
+                    demo: dict | None = None, assembly: dict | None = None) -> TaskSpec:
     where = f"task '{task_name}'"
     try:
         mounts = [RobotMount(**{k: v for k, v in r.items()}) for r in robots]
@@ -103,4 +104,5 @@ def build_task_spec(task_name: str, robots: list, objects: list, segments: list 
         raise ConfigError(f"{where}: physics: {e}") from None
     return TaskSpec(task_name=task_name, robots=mounts, objects=placements, hands=hands, segments=segs,
                     bonuses=list(bonuses or []), physics=phys, table_height=table_height,
-                    switch_segment=switch_segment, demo=dict(demo or {}))
+                    switch_segment=switch_segment, demo=dict(demo or {}),
+                    assembly=dict(assembly or {}))
