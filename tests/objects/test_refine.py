@@ -15,9 +15,11 @@ def _noisy_world_tracks(demo, seed=0):
     for n in demo.objects:
         P = gt[f"object_{n}"].copy()
         T = len(P)
-        R = Rotation.from_rotvec(rng.normal(0, np.radians(2), (T, 3))).as_matrix()
+        # an estimator's error is mostly a slowly varying bias (2 deg, 3 mm here) plus a little jitter
+        bias = Rotation.from_rotvec(rng.normal(0, np.radians(2), 3))
+        R = (Rotation.from_rotvec(rng.normal(0, np.radians(0.3), (T, 3))) * bias).as_matrix()
         P[:, :3, :3] = R @ P[:, :3, :3]
-        P[:, :3, 3] += rng.normal(0, 0.003, (T, 3))
+        P[:, :3, 3] += rng.normal(0, 0.003, 3) + rng.normal(0, 0.0005, (T, 3))
         tracks[n] = ObjectTrack(P, np.ones(T, bool), "world")
     return tracks
 
@@ -30,8 +32,7 @@ def test_peg_hole_refinement_lowers_the_axis_error(sync_demo, sync_task):
     pa, ha = make_object("peg", "peg", radius=0.012, length=0.1).axis, make_object("base", "base_with_hole").axis
     a0, o0 = axis_error(noisy["peg"].poses[start:], noisy["base"].poses[start:], pa, ha)
     a1, o1 = axis_error(refined["peg"].poses[start:], refined["base"].poses[start:], pa, ha)
-    # i.i.d. noise on both parts every frame: the smoothness term keeps part of it (on ICP tracks: 2.7 -> 0.15 deg)
-    assert a1.mean() < 0.5 * a0.mean() and o1.mean() < 0.5 * o0.mean()
+    assert a1.mean() < 0.3 * a0.mean() and o1.mean() < 0.5 * o0.mean()
     err = lambda tr: np.linalg.norm(tr["peg"].poses[start:, :3, 3] - gt["object_peg"][start:, :3, 3], axis=1).mean()
     assert err(refined) < err(noisy)
     assert np.array_equal(refined["base"].poses, noisy["base"].poses)  # the hole is the reference
