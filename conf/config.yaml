@@ -35,6 +35,11 @@ demo:                 # stage `demo`: the task's synthetic demonstration folder 
   overwrite: false    # regenerate even when the folder matches the task's demo script
   script_overrides: null  # e.g. {durations: {reach: 1.0, ...}} for a shorter demo
 
+process:              # stage `process`: demo folder -> processed-demo artifact (demobot/pipeline/)
+  demo_dir: null      # a demo folder; null = demo.dir (the synthetic demo of stage `demo`)
+  out_dir: outputs/processed/${oc.select:task.task_name,no_task}
+  overwrite: false    # reprocess even when inputs and configs match a cached artifact
+
 alignment:            # report eq. 1 (demobot/hands/alignment.py)
   iters: 300
   lr: 0.01

@@ -46,10 +46,10 @@ def single_scene(builtin):
 
 @pytest.fixture(scope="session")
 def sync_demo(sync_task, tmp_path_factory):
-    """A short, small synthetic sync demo (about 90 frames at 320x240), rendered once per test session."""
+    """A short synthetic sync demo (about 75 frames at the task's 640x480 camera), rendered once per session."""
     from demobot.demo.format import open_demo
     from demobot.demo.synthetic.generate import generate_demo
 
     fast = {"durations": {"start": 0.2, "reach": 0.4, "grasp_and_lift": 0.6, "goal": 0.4, "hold": 0.1}}
-    cfg = {**sync_task.demo, **fast, "camera": {**sync_task.demo["camera"], "width": 320, "height": 240, "fy": 300.0}}
+    cfg = {**sync_task.demo, **fast}
     return open_demo(generate_demo(sync_task, tmp_path_factory.mktemp("d") / "sync", cfg, progress=False))

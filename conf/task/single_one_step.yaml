@@ -20,7 +20,7 @@ demo:
   fps: 30
   durations: {start: 0.5, reach: 2.0, grasp_and_lift: 2.5, goal: 2.0, hold: 0.5}
   lift_height: 0.10
-  hand_start: {right: [-0.25, -0.15, 0.98]}
+  hand_start: {right: [-0.10, -0.15, 1.00]}
   grasps:
     peg: {fingers: [1, 0, 0], palm: [0, 0, -1], point: [0.0, 0.0, 0.07]}
   goals:

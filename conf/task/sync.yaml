@@ -23,7 +23,7 @@ demo:
   fps: 30
   durations: {start: 0.5, reach: 2.0, grasp_and_lift: 2.5, goal: 2.0, hold: 0.5}
   lift_height: 0.10
-  hand_start: {left: [-0.30, 0.28, 0.98], right: [-0.30, -0.28, 0.98]}
+  hand_start: {left: [-0.12, 0.28, 1.00], right: [-0.12, -0.28, 1.00]}
   grasps:
     base: {fingers: [1, 0, 0], palm: [0, -1, 0], point: [0.0, 0.0, 0.025]}
     peg: {fingers: [1, 0, 0], palm: [0, 0, -1], point: [0.0, 0.0, 0.07]}

@@ -32,7 +32,7 @@ class FoundationPoseImport:
     def __init__(self, root: str = "foundationpose"):
         self.root = root
 
-    def estimate(self, demo) -> dict[str, ObjectTrack]:
+    def estimate(self, demo, context: dict | None = None) -> dict[str, ObjectTrack]:
         tracks = {}
         for name in demo.objects:
             folder = demo.root / self.root / name / "ob_in_cam"

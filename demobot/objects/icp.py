@@ -80,10 +80,27 @@ class DepthICP:
         self.table_margin, self.max_points, self.seed = table_margin, max_points, seed
         self.hand_radius = hand_radius
 
-    def estimate(self, demo, init_poses: dict | None = None, table_top: float | None = None,
-                 hand_joints: np.ndarray | None = None) -> dict[str, ObjectTrack]:
-        """``init_poses``: object -> [4,4] world pose in the first frame (the task's initial layout);
-        ``hand_joints``: [T,H,21,3] world keypoints of the (aligned) hands, whose flesh is removed."""
+    _grid = [np.array([dx, dy, 0.0]) for dx in (-0.015, 0.0, 0.015) for dy in (-0.015, 0.0, 0.015)]
+
+    def _register(self, pts, samples, tree, M):
+        """Rigid ICP of world points onto the mesh samples from M (object <- world); trimmed second pass."""
+        for keep_within in (None, 2 * self.inlier):
+            if keep_within is not None:
+                d_in = tree.query(pts @ M[:3, :3].T + M[:3, 3])[0]
+                if (d_in < keep_within).sum() >= self.min_points:
+                    pts = pts[d_in < keep_within]
+            # rigid only: trimesh's procrustes allows scale and reflection unless told not to
+            M, _, _ = trimesh.registration.icp(pts, samples, initial=M, threshold=1e-6, max_iterations=self.iters,
+                                               scale=False, reflection=False)
+        d = tree.query(pts @ M[:3, :3].T + M[:3, 3])[0]
+        return M, float(np.mean(d < self.inlier)), float(d.mean())
+
+    def estimate(self, demo, context: dict | None = None) -> dict[str, ObjectTrack]:
+        """``context``: ``init_poses`` object -> [4,4] world pose in the first frame (the task's layout),
+        ``table_top`` (m), ``hand_joints`` [T,H,21,3] world keypoints of the aligned hands."""
+        context = context or {}
+        init_poses, table_top = context.get("init_poses"), context.get("table_top")
+        hand_joints = context.get("hand_joints")
         if not init_poses:
             raise ValueError("object_estimator=icp needs the objects' initial poses (the task's layout)")
         rng = np.random.default_rng(self.seed)
@@ -129,16 +146,17 @@ class DepthICP:
                     pts = pts[rng.choice(len(pts), self.max_points, replace=False)]
                 ok = False
                 if len(pts) >= self.min_points:
-                    M = np.linalg.inv(guess[n])
-                    for keep_within in (None, 2 * self.inlier):  # then again on the inliers only (trimmed)
-                        if keep_within is not None:
-                            d_in = trees[n].query(pts @ M[:3, :3].T + M[:3, 3])[0]
-                            if (d_in < keep_within).sum() >= self.min_points:
-                                pts = pts[d_in < keep_within]
-                        M, _, _ = trimesh.registration.icp(pts, samples[n], initial=M, threshold=1e-6,
-                                                           max_iterations=self.iters)
-                    local = pts @ M[:3, :3].T + M[:3, 3]
-                    fit = float(np.mean(trees[n].query(local)[0] < self.inlier))
+                    # the first frame, and a frame after a loss, start from a small grid of positions
+                    # around the guess: a thin object is easily locked off by a centimetre
+                    offsets = [np.zeros(3)] if valid_prev[n] or (i > 0 and valid[n][i - 1]) else self._grid
+                    best = None
+                    for off in offsets:
+                        start = guess[n].copy()
+                        start[:3, 3] += off
+                        M, fit, res = self._register(pts, samples[n], trees[n], np.linalg.inv(start))
+                        if best is None or (fit, -res) > (best[1], -best[2]):
+                            best = (M, fit, res)
+                    M, fit, _ = best
                     fitness[n][i] = fit
                     if fit >= self.min_fitness:
                         prev[n], pose[n], ok = pose[n], np.linalg.inv(M), True

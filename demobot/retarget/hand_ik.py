@@ -5,9 +5,9 @@ free-flyer base) minimises the weighted distances between robot keypoints and th
 human hand first scaled about its wrist to the robot's size: along the fingers and the palm normal
 by the ratio of wrist-to-middle-fingertip chain lengths (pose-invariant), across the palm by the
 ratio of the index-to-ring knuckle spans (Allegro's fingers are twice as far apart as a person's). Fingertips weigh most; the little finger has no Allegro counterpart.
-Each frame starts from the previous solution and is pulled towards it (smoothness); joint limits
-are enforced by clipping every step. The first frame's base orientation comes from a Kabsch fit of
-wrist and knuckles.
+Each frame is solved from the previous solution (pulled towards it: smoothness) and from a Kabsch
+fit of the palm (wrist, knuckles, thumb base) to that frame, keeping the better; joint limits are
+enforced by clipping every step.
 """
 from __future__ import annotations
 
@@ -67,8 +67,10 @@ def _hand_axes(x: np.ndarray) -> np.ndarray:
 
 @RETARGETER.register("fingertip_ik")
 class FingertipIK:
-    def __init__(self, iters: int = 100, damping: float = 1e-4, smooth: float = 1e-3, scale: float | None = None):
+    def __init__(self, iters: int = 100, damping: float = 1e-4, smooth: float = 1e-3, scale: float | None = None,
+                 retry_above: float = 0.015):
         self.iters, self.damping, self.smooth, self.scale = iters, damping, smooth, scale
+        self.retry_above = retry_above
 
     @staticmethod
     def _scaled(x: np.ndarray, idx, along: float, across: float) -> np.ndarray:
@@ -113,9 +115,11 @@ class FingertipIK:
         R0, t0 = _kabsch(np.concatenate([rest[:4], thumb[None]]), human0)
         q[:7] = pin.SE3ToXYZQUAT(pin.SE3(R0, t0))
         lo, hi = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
+        rest_frame = np.concatenate([rest[:4], thumb[None]])
         out_q, bases, errs = [], [], []
         q_prev = q.copy()
-        for target in targets_all:
+
+        def solve(q, target, q_prev):
             for _ in range(self.iters):
                 P = points(q)
                 r = ((P - target).reshape(-1)) * w
@@ -123,17 +127,35 @@ class FingertipIK:
                 J = []
                 for f, o in zip(frames, offsets):
                     Jf = pin.getFrameJacobian(model, data, f, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-                    Ro = data.oMf[f].rotation @ o
-                    J.append(Jf[:3] - _skew(Ro) @ Jf[3:])
+                    J.append(Jf[:3] - _skew(data.oMf[f].rotation @ o) @ Jf[3:])
                 J = np.concatenate(J) * w[:, None]
-                dq_prev = pin.difference(model, q_prev, q)
                 H = J.T @ J + (self.damping + self.smooth) * np.eye(model.nv)
-                v = -np.linalg.solve(H, J.T @ r + self.smooth * dq_prev)
+                v = -np.linalg.solve(H, J.T @ r + self.smooth * pin.difference(model, q_prev, q))
                 q = pin.integrate(model, q, v)
                 q[7:] = np.clip(q[7:], lo, hi)
                 if np.linalg.norm(v) < 1e-7:
                     break
+            res = (points(q) - target).reshape(-1) * w
+            return q, float(res @ res)
+
+        for t, target in enumerate(targets_all):
+            # from the previous solution, and from this frame's palm fit (a warm start can drift into
+            # a flipped palm that the fingertip terms alone do not undo); keep the better
+            human = np.concatenate([target[:4], self._scaled(X[t], [_THUMB_BASE[0]], scale, across)])
+            R, p = _kabsch(rest_frame, human)
+            fresh = q_prev.copy()
+            fresh[:7] = pin.SE3ToXYZQUAT(pin.SE3(R, p))
+            q, cost = min((solve(q_prev.copy(), target, q_prev), solve(fresh, target, q_prev)), key=lambda x: x[1])
             P = points(q)
+            if np.linalg.norm(P[_TIPS] - target[_TIPS], axis=-1).max() > self.retry_above:
+                # the thumb's cost has several basins: try it from the ends and middle of its range too
+                for frac in (0.1, 0.5, 0.9):
+                    start = q.copy()
+                    start[7 + 12:] = lo[12:] + frac * (hi[12:] - lo[12:])
+                    cand = solve(start, target, q_prev)
+                    if cand[1] < cost:
+                        q, cost = cand
+                P = points(q)
             errs.append(np.linalg.norm(P[_TIPS] - target[_TIPS], axis=-1))
             bases.append(pin.XYZQUATToSE3(q[:7]).homogeneous)
             out_q.append(q[7:].copy())

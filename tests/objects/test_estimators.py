@@ -25,7 +25,7 @@ def test_icp_tracks_both_objects_through_grasp_lift_and_insertion(sync_demo):
     init = {n: gt[f"object_{n}"][0] for n in sync_demo.objects}
     init["peg"] = init["peg"].copy()
     init["peg"][:2, 3] += [0.01, -0.008]  # the task layout is only roughly where the object stands
-    tracks = DepthICP().estimate(sync_demo, init, table_top=0.75, hand_joints=_hands(sync_demo))
+    tracks = DepthICP().estimate(sync_demo, {"init_poses": init, "table_top": 0.75, "hand_joints": _hands(sync_demo)})
     err = _errors(sync_demo, tracks)
     for n in ("peg", "base"):
         assert tracks[n].valid.mean() > 0.9
@@ -36,11 +36,11 @@ def test_icp_marks_lost_frames_and_recovers(sync_demo, tmp_path):
     demo_dir = tmp_path / "d"
     shutil.copytree(sync_demo.root, demo_dir)
     for f in (10, 11, 12):  # the depth camera drops three frames
-        cv2.imwrite(str(demo_dir / "depth" / f"{f:06d}.png"), np.zeros((240, 320), np.uint16))
+        cv2.imwrite(str(demo_dir / "depth" / f"{f:06d}.png"), np.zeros((480, 640), np.uint16))
     demo = open_demo(demo_dir)
     gt = demo.ground_truth()
-    tracks = DepthICP().estimate(demo, {n: gt[f"object_{n}"][0] for n in demo.objects}, table_top=0.75,
-                                 hand_joints=_hands(demo))
+    tracks = DepthICP().estimate(demo, {"init_poses": {n: gt[f"object_{n}"][0] for n in demo.objects},
+                                        "table_top": 0.75, "hand_joints": _hands(demo)})
     for n, t in tracks.items():
         # lost while blind, found right after (the peg may be lost again where fingers or the hole hide it)
         assert not t.valid[10:13].any() and t.valid[13:20].all() and t.valid[13:].mean() > 0.8

@@ -1,0 +1,60 @@
+"""Stages demo -> process end to end on a tiny synthetic sync demo: the artifact and the measured report."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from demobot.pipeline.artifact import ArtifactError, load_processed
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY_DEMO = ("demo.script_overrides={durations: {start: 0.2, reach: 0.4, grasp_and_lift: 0.6, goal: 0.4, hold: 0.1}"
+             "}")  # at the default 640x480 camera
+
+
+@pytest.fixture(scope="module")
+def processed(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("p")
+    args = [sys.executable, "-m", "demobot", "+task=sync", "stage=all", f"demo.dir={tmp}/demo", TINY_DEMO,
+            f"process.out_dir={tmp}/processed", f"hydra.run.dir={tmp}/run"]
+    p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr[-3000:]
+    summary = json.loads((tmp / "run" / "summary.json").read_text())
+    return tmp, summary, args
+
+
+def test_stage_all_writes_the_artifact_and_report(processed):
+    tmp, summary, _ = processed
+    proc = summary["process"]
+    art = Path(proc["artifact"])
+    for f in ("processed.json", "processed.npz", "process_report.md", "process_report.json", "mano_overlay.png",
+              "object_tracks.png"):
+        assert (art / f).is_file(), f
+    meta, arrays = load_processed(art, task="sync")
+    assert [s["label"] for s in meta["segments"]] == ["reach", "lift", "align", "pre_insert", "insert"]
+    assert arrays["q"].shape == (proc["num_frames"], 46) and np.isfinite(arrays["q"]).all()
+    assert meta["provenance"]["plugins"]["hand_estimator"]["name"] == "synthetic"
+    assert meta["report"]["hand_layer"] == {"left": "open_skeleton", "right": "open_skeleton"}
+
+
+def test_report_measures_every_stage_against_ground_truth(processed):
+    rep = processed[1]["process"]["report"]
+    for h in rep["hands"].values():
+        assert h["joint_err_before_mm"] > 100 and h["joint_err_after_mm"] < 10
+    axis = rep["peg_hole_axis"]
+    assert axis["after_refinement"]["angle_deg"] < axis["before_refinement"]["angle_deg"]
+    for r in rep["robots"].values():
+        assert all(e < 10 for e in r["retarget_tip_err_mm"][1:])  # index, middle, ring
+        assert r["ik_pos_err_mm_reachable"] < 1.0 and r["ik_unreachable_frames"] < 0.2 * rep["num_frames"]
+    assert set(rep["time_s"]) >= {"alignment", "object_estimation", "retargeting", "arm_ik", "total"}
+
+
+def test_rerun_reuses_the_cached_artifact_and_wrong_task_is_refused(processed):
+    tmp, summary, args = processed
+    p = subprocess.run([a.replace("stage=all", "stage=process") for a in args], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert json.loads((tmp / "run" / "summary.json").read_text())["cached"]
+    with pytest.raises(ArtifactError, match="processed for task 'sync', not 'async'"):
+        load_processed(summary["process"]["artifact"], task="async")
