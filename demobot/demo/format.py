@@ -16,8 +16,6 @@ Camera frames follow OpenCV (x right, y down, z forward); T_world_cam maps camer
 from __future__ import annotations
 
 import json
-import shutil
-import tempfile
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -25,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from demobot.errors import DemoBotError
+from demobot.utils.io import atomic_dir
 
 FORMAT = "demobot-demo-1"
 FRAME_NAME = "{:06d}.png"
@@ -267,9 +266,7 @@ def write_demo(root, *, task: str, fps: float, camera: Camera, keyframes, object
     import cv2
 
     root = Path(root)
-    root.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=root.parent, prefix=f".{root.name}."))
-    try:
+    with atomic_dir(root) as tmp:
         (tmp / "rgb").mkdir()
         (tmp / "depth").mkdir()
         (tmp / "meshes").mkdir()
@@ -292,10 +289,4 @@ def write_demo(root, *, task: str, fps: float, camera: Camera, keyframes, object
         if ground_truth is not None:
             np.savez_compressed(tmp / "ground_truth.npz", **ground_truth)
         (tmp / "demo.json").write_text(json.dumps(meta, indent=2))
-        if root.exists():
-            shutil.rmtree(root)
-        tmp.rename(root)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return root

@@ -17,6 +17,7 @@ import trimesh
 from scipy.spatial import cKDTree
 from tqdm import tqdm
 
+from demobot.hands.keypoints import BONES, palm_frame
 from demobot.objects.registry import OBJECT_ESTIMATOR
 from demobot.objects.track import ObjectTrack
 
@@ -39,28 +40,11 @@ def skin_mask(rgb: np.ndarray) -> np.ndarray:
     return (h <= 30) & (s >= 25) & (s <= 190) & (v >= 90)
 
 
-# OpenPose bones (parent, child) of the 21 keypoints
-_BONES = [(0, 1), (1, 2), (2, 3), (3, 4)] + [(0, b) for b in (5, 9, 13, 17)] + \
-    [(b + k, b + k + 1) for b in (5, 9, 13, 17) for k in range(3)]
-
-
 def _densify(kp: np.ndarray, per_bone: int = 4) -> np.ndarray:
     """Points along every bone of hands [H,21,3], so that a radius around them covers the fingers."""
     s = np.linspace(0, 1, per_bone)[:, None, None]
-    a, b = kp[:, [p for p, _ in _BONES]], kp[:, [c for _, c in _BONES]]
+    a, b = kp[:, [p for p, _ in BONES]], kp[:, [c for _, c in BONES]]
     return (a[None] + s[..., None] * (b - a)[None]).reshape(-1, 3)
-
-
-def _hand_frame(kp: np.ndarray) -> np.ndarray:
-    """A rigid frame on the palm of one hand's keypoints [21,3]: wrist, along the fingers, across the palm."""
-    a = kp[9] - kp[0]
-    a /= np.linalg.norm(a)
-    c = kp[5] - kp[13]
-    c -= a * (c @ a)
-    c /= np.linalg.norm(c)
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = np.stack([a, c, np.cross(a, c)], 1), kp[0]
-    return T
 
 
 def _carrier(hands: np.ndarray, centre: np.ndarray, radius: float = 0.10) -> int | None:
@@ -133,7 +117,7 @@ class DepthICP:
                 centre = pose[n][:3, :3] @ samples[n].mean(0) + pose[n][:3, 3]
                 carried = None if hand_joints is None or i == 0 else _carrier(hand_joints[i - 1], centre)
                 if carried is not None:
-                    H0, H1 = _hand_frame(hand_joints[i - 1][carried]), _hand_frame(hand_joints[i][carried])
+                    H0, H1 = palm_frame(hand_joints[i - 1][carried]), palm_frame(hand_joints[i][carried])
                     guess[n] = H1 @ np.linalg.inv(H0) @ pose[n]
                 else:
                     guess[n] = pose[n] @ (np.linalg.inv(prev[n]) @ pose[n]) if valid_prev[n] else pose[n]

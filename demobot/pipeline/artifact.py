@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import hashlib
 import json
-import shutil
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from demobot.errors import DemoBotError
+from demobot.utils.io import atomic_dir
 
 FORMAT = "demobot-processed-1"
 
@@ -39,19 +38,10 @@ def hash_demo(demo) -> str:
 
 
 def write_processed(root, meta: dict, arrays: dict) -> Path:
-    root = Path(root)
-    root.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=root.parent, prefix=f".{root.name}."))
-    try:
+    with atomic_dir(root) as tmp:
         np.savez_compressed(tmp / "processed.npz", **arrays)
         (tmp / "processed.json").write_text(json.dumps({"format": FORMAT, **meta}, indent=2, default=float))
-        if root.exists():
-            shutil.rmtree(root)
-        tmp.rename(root)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    return root
+    return Path(root)
 
 
 def load_processed(root, task: str | None = None, joint_names: list | None = None) -> tuple[dict, dict]:

@@ -8,11 +8,8 @@ import cv2
 import numpy as np
 
 from demobot.demo.synthetic.generate import project
+from demobot.hands.keypoints import BONES
 from demobot.utils.io import write_atomic
-
-_BONES = [(0, 1), (1, 2), (2, 3), (3, 4)] + [(0, b) for b in (5, 9, 13, 17)] + \
-    [(b + k, b + k + 1) for b in (5, 9, 13, 17) for k in range(3)]
-
 
 def _markdown(report: dict) -> str:
     lines = [f"# Processed demo: {report['task']}", "", f"Demo `{report['demo']}`, {report['num_frames']} frames; "
@@ -49,7 +46,7 @@ def _overlay(demo, joints: dict, frames) -> np.ndarray:
         for side, J in joints.items():
             uv, _ = project(K, T_wc, J[f])
             colour = (255, 80, 0) if side == "left" else (0, 80, 255)
-            for a, b in _BONES:
+            for a, b in BONES:
                 cv2.line(img, tuple(map(int, uv[a])), tuple(map(int, uv[b])), colour, 2)
         cv2.putText(img, f"frame {f}", (8, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.7, (20, 20, 20), 2)
         tiles.append(img)

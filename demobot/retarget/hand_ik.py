@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from demobot.hands.keypoints import palm_axes
 from demobot.retarget.registry import RETARGETER
 
 # (human OpenPose index, Allegro frame, offset in that frame, weight)
@@ -55,16 +56,6 @@ def _kabsch(P, Q):
     return R, qc - R @ pc
 
 
-def _hand_axes(x: np.ndarray) -> np.ndarray:
-    """Columns: along the fingers (wrist -> middle knuckle), across the palm (ring -> index knuckle), normal."""
-    a = x[9] - x[0]
-    a /= np.linalg.norm(a)
-    c = x[5] - x[13]
-    c -= a * (c @ a)
-    c /= np.linalg.norm(c)
-    return np.stack([a, c, np.cross(a, c)], 1)
-
-
 @RETARGETER.register("fingertip_ik")
 class FingertipIK:
     def __init__(self, iters: int = 100, damping: float = 1e-4, smooth: float = 1e-3, scale: float | None = None,
@@ -75,7 +66,7 @@ class FingertipIK:
     @staticmethod
     def _scaled(x: np.ndarray, idx, along: float, across: float) -> np.ndarray:
         """Human keypoints ``idx`` of one frame scaled about the wrist: ``across`` the palm, ``along`` otherwise."""
-        A = _hand_axes(x)
+        A = palm_axes(x)
         local = (x[idx] - x[0]) @ A
         return x[0] + (local * np.array([along, across, along])) @ A.T
 

@@ -1,0 +1,25 @@
+"""Geometry of the 21 OpenPose-order hand keypoints shared by the stages that read them."""
+from __future__ import annotations
+
+import numpy as np
+
+# bones (parent, child) of the 21 keypoints
+BONES = [(0, 1), (1, 2), (2, 3), (3, 4)] + [(0, b) for b in (5, 9, 13, 17)] + \
+    [(b + k, b + k + 1) for b in (5, 9, 13, 17) for k in range(3)]
+
+
+def palm_axes(kp: np.ndarray) -> np.ndarray:
+    """Columns: along the fingers (wrist -> middle knuckle), across the palm (ring -> index knuckle), normal."""
+    a = kp[9] - kp[0]
+    a = a / np.linalg.norm(a)
+    c = kp[5] - kp[13]
+    c = c - a * (c @ a)
+    c = c / np.linalg.norm(c)
+    return np.stack([a, c, np.cross(a, c)], 1)
+
+
+def palm_frame(kp: np.ndarray) -> np.ndarray:
+    """A rigid 4x4 frame on the palm: palm_axes at the wrist."""
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = palm_axes(kp), kp[0]
+    return T
