@@ -92,6 +92,11 @@ def main() -> None:
     ap.add_argument("--out", help="folder for sim_throughput.json and .md")
     args = ap.parse_args()
 
+    def save():  # after every measurement, so a run cut short still leaves its rows
+        if args.out:
+            Path(args.out).mkdir(parents=True, exist_ok=True)
+            (Path(args.out) / "sim_throughput.json").write_text(json.dumps(res, indent=2))
+
     scene = load_scene(args)
     if args.export_scene:
         scene.save(args.export_scene)
@@ -108,6 +113,7 @@ def main() -> None:
     base = cpu_single_thread(scene, args.seconds)
     res["cpu_single_thread_steps_per_s"] = base
     print(f"baseline: CPU MuJoCo, 1 thread: {base:,.0f} steps/s", flush=True)
+    save()
 
     if "mujoco" in args.backends.split(","):
         nthread = os.cpu_count() or 1
@@ -133,6 +139,7 @@ def main() -> None:
                    "first_step_s": first, "contacts_mean": float(sim.contact_count().float().mean()),
                    "overflowed_worlds": int(sim.overflow().sum()), "nan_worlds": int(sim.nan().sum())}
             res["rows"].append(row)
+            save()
             print(f"mujoco_warp, {w} worlds: {sps:,.0f} steps/s ({sps / base:.1f}x); first step {first:.1f}s, "
                   f"contacts/world {row['contacts_mean']:.1f}, overflowed {row['overflowed_worlds']}", flush=True)
             if best is None or sps > best[1]:
@@ -155,11 +162,9 @@ def main() -> None:
         lines.append(f"| {r['backend']} | {r['worlds']:,} | {r['steps_per_s']:,.0f} | {r['ratio']:.1f}x |")
     table = "\n".join(lines)
     print(table)
+    save()
     if args.out:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "sim_throughput.json").write_text(json.dumps(res, indent=2))
-        (out / "sim_throughput.md").write_text(table + "\n")
+        (Path(args.out) / "sim_throughput.md").write_text(table + "\n")
 
 
 if __name__ == "__main__":
