@@ -13,4 +13,8 @@ fi
 "$PY" -m pip install -q --upgrade pip
 "$PY" -c "import torch" 2>/dev/null || "$PY" -m pip install -q "torch==2.13.0"
 "$PY" -m pip install -q -e ".[test]"
+# MediaPipe 0.10.21 is the last release whose wheel ships the hand models. It declares numpy<2 but runs
+# with numpy 2, so it goes in without its declared dependencies, plus the few it imports.
+"$PY" -m pip install -q --no-deps "mediapipe==0.10.21"
+"$PY" -m pip install -q absl-py attrs flatbuffers
 echo "install.sh: DemoBot installed"
