@@ -44,8 +44,10 @@ class MujocoWarpSim(BatchedSim):
         with wp.ScopedDevice(self.wp_device):
             self.m = mjw.put_model(mjm)
             self.d = mjw.put_data(mjm, mjd, nworld=self.num_worlds, nconmax=nconmax, njmax=njmax)
-            self._stream = (wp.stream_from_torch(torch.cuda.current_stream(self.device))
-                            if self.device.type == "cuda" else None)
+            # CUDA graphs cannot be captured on the legacy default stream: Warp and this sim's torch work
+            # share a stream of their own, ordered against the caller's stream without host syncs
+            self._torch_stream = torch.cuda.Stream(self.device) if self.device.type == "cuda" else None
+            self._stream = wp.stream_from_torch(self._torch_stream) if self._torch_stream is not None else None
         self.nconmax, self.njmax = nconmax, njmax
         self._views = {f: wp.to_torch(getattr(self.d, f)) for f in _FIELDS}
         c = self.d.contact
@@ -65,16 +67,19 @@ class MujocoWarpSim(BatchedSim):
             if self._stream is None:
                 fn()
                 return
+            caller = torch.cuda.current_stream(self.device)
+            self._torch_stream.wait_stream(caller)  # see the caller's writes (ctrl, qpos)
             with wp.ScopedStream(self._stream):
                 if not self.use_graph:
                     fn()
-                    return
-                if name not in self._graphs:
+                elif name not in self._graphs:
                     fn()  # compiles and loads every kernel before the capture
                     with wp.ScopedCapture(stream=self._stream) as cap:
                         fn()
                     self._graphs[name] = cap.graph
-                wp.capture_launch(self._graphs[name])
+                else:
+                    wp.capture_launch(self._graphs[name])
+            caller.wait_stream(self._torch_stream)  # the caller then sees the new state
 
     def get(self, field: str) -> torch.Tensor:
         try:
