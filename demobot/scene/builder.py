@@ -37,8 +37,8 @@ def _mjcf_compiler(urdf: str) -> str:
 def _robot_spec(urdf: str, names: ChainNames, arm: str, hand: str, bit: int, cfg: SceneConfig) -> mujoco.MjSpec:
     rs = mujoco.MjSpec.from_string(_mjcf_compiler(urdf))
     meshes = {m.name: m for m in rs.meshes}
-    others = sum(_ROBOT_BITS) & ~bit
-    affinity = TABLE | OBJECT | (others if True else 0) | (bit if cfg.self_collision else 0)
+    others = sum(_ROBOT_BITS) & ~bit  # the other arm-hand: the two robots may touch each other
+    affinity = TABLE | OBJECT | others | (bit if cfg.self_collision else 0)
     a, h = ARMS[arm], HANDS[hand]
     hand_joints = set(names.hand_joints)
     for j in rs.joints:

@@ -9,7 +9,6 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import Callable, Optional
 
-import mujoco
 import torch
 
 from demobot.scene.scene import Scene
@@ -132,7 +131,3 @@ class BatchedSim(ABC):
             self.set(f, getattr(state, f).to(self.device), ids)
         self.forward()
 
-
-def mj_state_size(model: mujoco.MjModel) -> dict[str, int]:
-    return {"qpos": model.nq, "qvel": model.nv, "act": model.na, "ctrl": model.nu,
-            "qacc_warmstart": model.nv, "time": 0}
