@@ -216,15 +216,18 @@ def open_demo(root, check_frames: bool = True) -> Demo:
     return demo
 
 
+def _check_frame_folder(folder: Path, n: int, what: str, field: str) -> None:
+    if not folder.is_dir():
+        raise DemoError(f"{folder}: {what} frame folder not found (demo.json field '{field}')")
+    missing = [i for i in range(n) if not (folder / FRAME_NAME.format(i)).is_file()]
+    if missing:
+        raise DemoError(f"{folder}: {len(missing)} of {n} {what} frames missing, first {FRAME_NAME.format(missing[0])}")
+
+
 def _check_frames(demo: Demo) -> None:
     root, n = demo.root, demo.num_frames
     if not demo.rgb_source.endswith(".mp4"):
-        folder = root / demo.rgb_source
-        if not folder.is_dir():
-            raise DemoError(f"{folder}: colour frame folder not found (demo.json field 'rgb')")
-        missing = [i for i in range(n) if not (folder / FRAME_NAME.format(i)).is_file()]
-        if missing:
-            raise DemoError(f"{folder}: {len(missing)} of {n} colour frames missing, first {FRAME_NAME.format(missing[0])}")
+        _check_frame_folder(root / demo.rgb_source, n, "colour", "rgb")
     else:
         import cv2
 
@@ -232,11 +235,7 @@ def _check_frames(demo: Demo) -> None:
         if frames != n:
             raise DemoError(f"{root / demo.rgb_source}: {frames} frames, demo.json num_frames says {n}")
     folder = root / demo.depth_source
-    if not folder.is_dir():
-        raise DemoError(f"{folder}: depth frame folder not found (demo.json field 'depth')")
-    missing = [i for i in range(n) if not (folder / FRAME_NAME.format(i)).is_file()]
-    if missing:
-        raise DemoError(f"{folder}: {len(missing)} of {n} depth frames missing, first {FRAME_NAME.format(missing[0])}")
+    _check_frame_folder(folder, n, "depth", "depth")
     extra = _count_frames(folder) - n
     if extra > 0:
         raise DemoError(f"{folder}: {extra} more depth frames than num_frames={n} (RGB/depth count mismatch?)")

@@ -55,9 +55,8 @@ def _interpolate(track: HandTrack) -> tuple[HandTrack, np.ndarray]:
         R = slerp(np.clip(frames, idx[0], idx[-1])).as_matrix()
     else:
         R = np.repeat(track.R[idx[:1]], T, 0)
-    t2 = track.joints2d.copy()
     return HandTrack(side=track.side, theta=out["theta"], beta=out["beta"], R=R, t=out["t"], K_hat=track.K_hat,
-                     joints2d=t2, valid=valid, conf=track.conf, frame=track.frame, info=dict(track.info)), fill
+                     joints2d=track.joints2d.copy(), valid=valid, conf=track.conf, frame=track.frame, info=dict(track.info)), fill
 
 
 def _gmof(r2: torch.Tensor, sigma: float) -> torch.Tensor:

@@ -10,7 +10,6 @@ from __future__ import annotations
 from typing import Optional
 
 import mujoco
-import numpy as np
 import torch
 
 from demobot.sim.base import BatchedSim, Control
