@@ -4,7 +4,7 @@ defaults:
   - sim: auto
   - actuator: ideal_pd
   - reset: success_gated
-  - reward_term: [reach, grasp, goal, reach_bonus, lift_bonus, goal_bonus]
+  - reward_term: [reach, grasp, goal, reach_bonus, lift_bonus, goal_bonus, sync_bonus, switch_bonus]
   - curriculum: [goal_threshold, pre_grasp]
   - hand_estimator: synthetic
   - object_estimator: icp
@@ -12,6 +12,7 @@ defaults:
   - retargeter: fingertip_ik
   - arm_ik: dls
   - segmenter: keyframe
+  - logger: csv
   - _self_
   - ablation: none   # after _self_: an ablation file's overrides win over the values below
 
@@ -24,6 +25,57 @@ method:
   motion_prior: true     # no_prior: RL from scratch around the home pose
   residual_clip: 0.25    # rad; no_clip: null
   temporal_segments: true  # no_segment: one monolithic trajectory indexed by global time
+
+env:                  # the residual-RL environment (demobot/envs/config.py)
+  decimation: 4       # physics substeps per control step: 0.005 s physics -> 50 Hz control
+  segment_timeout: 2.0  # a segment fails after this many times its demo duration ...
+  timeout_pad_s: 1.0  # ... plus this many seconds
+  delta_reach: 0.05   # m beyond the demo's palm-to-object distance at the reach keyframe
+  delta_lift: 0.05    # m of the object's lowest keypoint above the table
+  delta_goal: 0.02    # m mean keypoint distance (the goal_threshold curriculum overrides it)
+  drop_height: 0.01   # m: an object this low during an in-air goal segment was dropped
+  fall_height: 0.10   # m below the table top: the object left the table
+  sync_window_s: 0.5  # B_sync window w
+
+train:                # stage `train`: residual PPO (demobot/rl/trainer.py)
+  enabled: true       # ablation=prior_only turns it off
+  num_envs: 8         # worlds; a GPU run uses thousands (train.num_envs=4096 sim=mujoco_warp)
+  iterations: 10
+  checkpoint_every: 5
+  keep_checkpoints: 3
+  resume: null        # a checkpoint file, a run folder, or auto (the newest of this task/ablation/seed)
+  resume_search:      # where resume=auto looks (relative to the working directory)
+    - outputs/${oc.select:task.task_name,no_task}/${hydra:runtime.choices.ablation}/seed${seed}/*
+    - outputs/multirun/*/${oc.select:task.task_name,no_task}/${hydra:runtime.choices.ablation}/seed${seed}
+  processed: null     # a processed-demo folder; null = stages demo and process (cached) make it
+  export: true        # TorchScript + ONNX policy with its observation normalizer in <run>/policy/
+
+eval:                 # stage `eval`: episodes from randomized initial object poses (always from s0)
+  episodes: 20
+  num_envs: null      # null = one world per episode
+  checkpoint: null    # null = this run's newest checkpoint (zero residual when training is off)
+  video: true         # rollout.mp4 of the first episode (needs offscreen GL: MUJOCO_GL=egl)
+  video_camera: front
+
+ppo:                  # report table 4 (demobot/rl/ppo.py: PPOConfig)
+  num_steps_per_env: 24
+  num_learning_epochs: 4
+  num_mini_batches: 32
+  learning_rate: 5.0e-4
+  schedule: adaptive
+  desired_kl: 0.008
+  gamma: 0.99
+  lam: 0.95
+  clip_param: 0.2
+  value_loss_coef: 0.5
+  use_clipped_value_loss: true
+  entropy_coef: 5.0e-5
+  max_grad_norm: 1.0
+  empirical_normalization: true
+  value_normalization: true
+  init_noise_std: 0.1
+
+scene_file: null      # a scene written by Scene.save (machines without the URDF assets); null = build it
 
 scene_check:          # stage `scene`: build the task's scene, hold the home pose, log rewards and contacts
   num_worlds: 8

@@ -12,7 +12,6 @@ from demobot.errors import ConfigError
 from demobot.resets.registry import RESET
 from demobot.rewards.base import RewardManager
 from demobot.rewards.registry import REWARD_TERM
-from demobot.scene.builder import build_scene
 from demobot.scene.scene import Scene
 from demobot.sim.factory import build_sim
 from demobot.tasks.registry import TASK
@@ -57,16 +56,32 @@ class Components:
     device: str
 
 
-def build_components(cfg, num_worlds: int) -> Components:
+def load_or_build_scene(cfg, task: TaskSpec) -> Scene:
+    """The task's scene: from ``scene_file`` (written by Scene.save, for machines without the URDF
+    assets, e.g. the GPU machine) or built from example-robot-data."""
+    path = cfg.get("scene_file")
+    if path:
+        scene = Scene.load(path)
+        names = sorted(o.name for o in scene.info.objects), sorted(r.name for r in scene.info.robots)
+        want = sorted(o.name for o in task.objects), sorted(r.name for r in task.robots)
+        if names != want:
+            raise ConfigError(f"scene_file {path}: objects/robots {names} are not task '{task.task_name}''s {want}")
+        return scene
+    from demobot.scene.builder import build_scene  # trimesh and the URDF assets: only where a scene is built
+
+    return build_scene(task.scene_config())
+
+
+def build_components(cfg, num_worlds: int, reset_cfg: dict | None = None) -> Components:
     task = build_task(cfg)
-    scene = build_scene(task.scene_config())
+    scene = load_or_build_scene(cfg, task)
     device = resolve_device(cfg.get("device", "auto"))
     sim_cfg = {**as_dict(cfg.sim), "num_worlds": num_worlds}
     sim = build_sim(sim_cfg, scene, device=device)
     gen = torch.Generator().manual_seed(int(cfg.seed))
     actuator = ACTUATOR.build(as_dict(cfg.actuator), info=scene.info, num_worlds=num_worlds,
                               device=str(sim.device), generator=gen)
-    reset = RESET.build(as_dict(cfg.reset), num_worlds=num_worlds, num_segments=max(1, task.sub_goals),
+    reset = RESET.build(reset_cfg or as_dict(cfg.reset), num_worlds=num_worlds, num_segments=max(1, task.sub_goals),
                         device=str(sim.device), generator=gen)
     terms = {name: REWARD_TERM.build(c) for name, c in as_dict(cfg.reward_term).items()}
     curricula = {name: CURRICULUM.build(c) for name, c in as_dict(cfg.get("curriculum") or {}).items()}

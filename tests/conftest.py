@@ -53,3 +53,23 @@ def sync_demo(sync_task, tmp_path_factory):
     fast = {"durations": {"start": 0.2, "reach": 0.4, "grasp_and_lift": 0.6, "goal": 0.4, "hold": 0.1}}
     cfg = {**sync_task.demo, **fast}
     return open_demo(generate_demo(sync_task, tmp_path_factory.mktemp("d") / "sync", cfg, progress=False))
+
+
+def compose_config(*overrides):
+    """The run config as `python -m demobot <overrides>` would see it (outside a Hydra app)."""
+    from hydra import compose, initialize_config_dir
+
+    from demobot.app import CONF_DIR
+
+    with initialize_config_dir(CONF_DIR, version_base="1.3"):
+        return compose("config", overrides=list(overrides))
+
+
+@pytest.fixture(scope="session")
+def sync_processed(sync_demo, tmp_path_factory):
+    """The processed artifact of the short sync demo (stage process, in-process), about 20 s once."""
+    from demobot.stages.process import run_process
+
+    out = tmp_path_factory.mktemp("processed")
+    cfg = compose_config("+task=sync", f"process.demo_dir={sync_demo.root}", f"process.out_dir={out}")
+    return run_process(cfg, out)["artifact"]

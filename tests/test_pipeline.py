@@ -12,13 +12,15 @@ from demobot.pipeline.artifact import ArtifactError, load_processed
 ROOT = Path(__file__).resolve().parents[1]
 TINY_DEMO = ("demo.script_overrides={durations: {start: 0.2, reach: 0.4, grasp_and_lift: 0.6, goal: 0.4, hold: 0.1}"
              "}")  # at the default 640x480 camera
+TINY_RL = ["sim=mujoco", "train.num_envs=2", "train.iterations=2", "train.checkpoint_every=1",
+           "ppo.num_mini_batches=4", "eval.episodes=2"]
 
 
 @pytest.fixture(scope="module")
 def processed(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("p")
     args = [sys.executable, "-m", "demobot", "+task=sync", "stage=all", f"demo.dir={tmp}/demo", TINY_DEMO,
-            f"process.out_dir={tmp}/processed", f"hydra.run.dir={tmp}/run"]
+            f"process.out_dir={tmp}/processed", f"hydra.run.dir={tmp}/run", *TINY_RL]
     p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr[-3000:]
     summary = json.loads((tmp / "run" / "summary.json").read_text())
@@ -58,3 +60,18 @@ def test_rerun_reuses_the_cached_artifact_and_wrong_task_is_refused(processed):
     assert json.loads((tmp / "run" / "summary.json").read_text())["cached"]
     with pytest.raises(ArtifactError, match="processed for task 'sync', not 'async'"):
         load_processed(summary["process"]["artifact"], task="async")
+
+
+def test_stage_all_trains_checkpoints_evaluates_renders_and_exports(processed):
+    tmp, summary, _ = processed
+    run = tmp / "run"
+    train, ev = summary["train"], summary["eval"]
+    assert train["iterations"] == 2 and train["env_steps"] == 2 * 2 * 24
+    rows = (run / "metrics.csv").read_text().splitlines()
+    assert len(rows) == 3 and "subgoals_reached" in rows[0] and "reward/reach" in rows[0]
+    assert sorted(p.name for p in (run / "checkpoints").glob("*.pt")) == ["ckpt_000001.pt", "ckpt_000002.pt"]
+    assert ev["episodes"] == 2 and 0 <= ev["subgoals_reached_mean"] <= 5 and ev["policy"].endswith("ckpt_000002.pt")
+    assert (run / "eval.md").is_file() and (run / "rollout.mp4").stat().st_size > 10_000
+    for f in ("policy.ts", "policy.onnx", "policy.json"):
+        assert (run / "policy" / f).is_file(), f
+    assert train["export"]["torchscript_max_err"] < 1e-5

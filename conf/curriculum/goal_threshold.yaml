@@ -6,3 +6,4 @@ goal_threshold:
   end: 0.002
   factor: 0.8
   promote_at: 0.8
+  metric: goal_success_rate   # per iteration: goal segments completed / attempted (demobot/envs)

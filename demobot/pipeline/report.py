@@ -11,6 +11,7 @@ from demobot.demo.synthetic.generate import project
 from demobot.hands.keypoints import BONES
 from demobot.utils.io import write_atomic
 
+
 def _markdown(report: dict) -> str:
     lines = [f"# Processed demo: {report['task']}", "", f"Demo `{report['demo']}`, {report['num_frames']} frames; "
              f"hand layer: {report['hand_layer']}.", "", "| stage | seconds |", "|---|---|"]

@@ -1,4 +1,9 @@
-"""The dense rewards and sparse bonuses of the report's table 2 (scales and stages live in conf/reward_term)."""
+"""The dense rewards and sparse bonuses of the report's table 2 (scales and stages live in conf/reward_term).
+
+The sparse bonuses are event-driven ("awarded only when a specific stage is completed"): where the
+environment supplies ``events['segment_success']`` a bonus pays only on the step its segment is
+completed, so a hand that waits inside a threshold for the other hand collects it once, not per step.
+"""
 from __future__ import annotations
 
 import torch
@@ -43,6 +48,16 @@ class Goal(RewardTerm):
         return 1 - torch.tanh(ctx.d_goal() / self.std)
 
 
+def _on_completion(ctx: RewardContext, condition: torch.Tensor) -> torch.Tensor:
+    done = ctx.events.get("segment_success")
+    return (condition if done is None else condition & done).float()
+
+
+def _event(ctx: RewardContext, name: str) -> torch.Tensor:
+    e = ctx.events.get(name)
+    return torch.zeros(ctx.stage.shape, device=ctx.stage.device) if e is None else e.float()
+
+
 @REWARD_TERM.register("reach_bonus")
 class ReachBonus(RewardTerm):
     """B_reach = 1 if d_h2o < delta_reach."""
@@ -52,7 +67,7 @@ class ReachBonus(RewardTerm):
         self.threshold = threshold
 
     def value(self, ctx):
-        return (ctx.d_h2o() < ctx.thresholds.get("delta_reach", self.threshold)).float()
+        return _on_completion(ctx, ctx.d_h2o() < ctx.thresholds.get("delta_reach", self.threshold))
 
 
 @REWARD_TERM.register("lift_bonus")
@@ -64,7 +79,7 @@ class LiftBonus(RewardTerm):
         self.threshold = threshold
 
     def value(self, ctx):
-        return (ctx.object_height > ctx.thresholds.get("delta_lift", self.threshold)).float()
+        return _on_completion(ctx, ctx.object_height > ctx.thresholds.get("delta_lift", self.threshold))
 
 
 @REWARD_TERM.register("goal_bonus")
@@ -76,7 +91,7 @@ class GoalBonus(RewardTerm):
         self.threshold = threshold
 
     def value(self, ctx):
-        return (ctx.d_goal() < ctx.thresholds.get("delta_goal", self.threshold)).float()
+        return _on_completion(ctx, ctx.d_goal() < ctx.thresholds.get("delta_goal", self.threshold))
 
 
 @REWARD_TERM.register("sync_bonus")
@@ -84,7 +99,7 @@ class SyncBonus(RewardTerm):
     """B_sync = 1 when both hands' goal events fall within a window (the env sets events['sync'])."""
 
     def value(self, ctx):
-        return ctx.events["sync"].float()
+        return _event(ctx, "sync")
 
 
 @REWARD_TERM.register("switch_bonus")
@@ -92,4 +107,4 @@ class SwitchBonus(RewardTerm):
     """B_switch = 1 on entering the switch phase (the env sets events['switch'])."""
 
     def value(self, ctx):
-        return ctx.events["switch"].float()
+        return _event(ctx, "switch")

@@ -11,6 +11,7 @@ import xml.etree.ElementTree as ET
 
 import mujoco
 import numpy as np
+import trimesh
 
 from demobot.errors import ConfigError
 from demobot.objects import make_object
@@ -23,6 +24,7 @@ from demobot.scene.spec import SceneConfig
 # Collision groups as contype bits: a pair collides when one's contype meets the other's conaffinity.
 TABLE, OBJECT = 1, 2
 _ROBOT_BITS = (4, 8)
+SURFACE_SAMPLES = 64  # per object, for r_grasp's fingertip-to-surface distance
 
 
 def _mjcf_compiler(urdf: str) -> str:
@@ -206,6 +208,7 @@ def _scene_info(model, cfg: SceneConfig, chains, assets) -> SceneInfo:
             keypoint_sites=np.array([_id(model, S, f"{o.name}/kp{k}") for k in range(len(asset.keypoints))]),
             keypoints_local=asset.keypoints.copy(), axis_symmetric=asset.axis_symmetric,
             init_pos=model.body_pos[body].copy(), init_quat=model.body_quat[body].copy(),
+            surface_points=np.asarray(trimesh.sample.sample_surface(asset.visual, SURFACE_SAMPLES, seed=0)[0]),
         ))
     # Per-actuator tables in actuator order, gathered from the chain specs.
     nu = model.nu

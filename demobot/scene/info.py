@@ -34,6 +34,9 @@ class ObjectInfo:
     axis_symmetric: bool
     init_pos: np.ndarray  # [3]
     init_quat: np.ndarray  # [4] wxyz
+    # [P, 3] object frame: points sampled on the visual surface (r_grasp's "closest surface point"), kept
+    # here so a machine without trimesh (the GPU machine, reading a scene file) has them
+    surface_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
 
 
 @dataclass
@@ -50,6 +53,14 @@ class SceneInfo:
     actuator_qpos_adr: np.ndarray  # [nu] the joint each actuator drives
     actuator_dof_adr: np.ndarray
     extra: dict = field(default_factory=dict)
+
+    def actuator_joint_names(self) -> list[str]:
+        """Scene joint name ("<robot>/<urdf joint>") of each actuator, in actuator order."""
+        names = [None] * len(self.kp)
+        for r in self.robots:
+            for k, jn in enumerate(r.joint_names):
+                names[int(r.actuator_ids[k])] = jn
+        return names
 
     def robot(self, name: str) -> RobotInfo:
         for r in self.robots:

@@ -30,6 +30,7 @@ class MujocoCPUSim(BatchedSim):
         self.datas = [mujoco.MjData(self.model) for _ in range(self.num_worlds)]
         self._pool = ThreadPoolExecutor(self.nthread) if self.nthread > 1 else None
         self._chunks = np.array_split(np.arange(self.num_worlds), self.nthread)
+        self._bad_before = None
         self.reset(torch.ones(self.num_worlds, dtype=torch.bool))
 
     def _map(self, fn) -> None:
@@ -60,8 +61,22 @@ class MujocoCPUSim(BatchedSim):
         bad = mujoco.mjtWarning.mjWARN_CONTACTFULL, mujoco.mjtWarning.mjWARN_CNSTRFULL
         return torch.tensor([any(d.warning[w].number > 0 for w in bad) for d in self.datas])
 
+    def nan(self) -> torch.Tensor:
+        # mj_step resets a world whose state went bad (NaN/Inf/huge) and only warns, so the state seen
+        # afterwards is finite: the warning counters since the last step tell which worlds it was
+        counts = self._bad_counts()
+        bad = torch.from_numpy(counts > self._bad_before) if self._bad_before is not None else torch.zeros(
+            self.num_worlds, dtype=torch.bool)
+        return bad | super().nan()
+
+    def _bad_counts(self) -> np.ndarray:
+        w = mujoco.mjtWarning
+        return np.array([sum(d.warning[k].number for k in (w.mjWARN_BADQPOS, w.mjWARN_BADQVEL, w.mjWARN_BADQACC))
+                         for d in self.datas])
+
     def step(self, nsubsteps: int = 1, control: Optional[Control] = None) -> None:
         m = self.model
+        self._bad_before = self._bad_counts()
         if control is None:  # nothing between substeps: each thread runs all of them for its worlds
             def run_all(chunk):
                 for i in chunk:

@@ -1,17 +1,22 @@
 """Stages of a run, chosen by ``stage=``. Each takes the resolved config and the run folder."""
 from demobot.stages.demo import run_demo
+from demobot.stages.eval import run_eval
 from demobot.stages.process import run_process
 from demobot.stages.scene_check import run_scene_check
+from demobot.stages.train import run_train
 from demobot.utils.io import write_json
 
 
 def run_all(cfg, run_dir):
-    """demo -> process (train and eval join when the RL stage exists)."""
+    """demo -> process -> train -> eval."""
     demo = run_demo(cfg, run_dir)
     processed = run_process(cfg, run_dir)
-    summary = {"stage": "all", "demo": demo, "process": processed}
+    train = run_train(cfg, run_dir)
+    evaluation = run_eval(cfg, run_dir)
+    summary = {"stage": "all", "demo": demo, "process": processed, "train": train, "eval": evaluation}
     write_json(run_dir / "summary.json", summary)  # replaces the per-stage summaries
     return summary
 
 
-STAGES = {"scene": run_scene_check, "demo": run_demo, "process": run_process, "all": run_all}
+STAGES = {"scene": run_scene_check, "demo": run_demo, "process": run_process, "train": run_train,
+          "eval": run_eval, "all": run_all}

@@ -7,7 +7,7 @@ from demobot.tasks.spec import STAGE_TYPES
 
 
 def test_goal_threshold_anneals_to_millimetres_only_on_success():
-    c = GoalThreshold(start=0.05, end=0.002, factor=0.5, promote_at=0.8)
+    c = GoalThreshold(start=0.05, end=0.002, factor=0.5, promote_at=0.8, metric="success_rate")
     c.update({"success_rate": 0.5})
     assert c.thresholds() == {"delta_goal": 0.05}
     for _ in range(10):

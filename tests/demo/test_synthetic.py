@@ -4,6 +4,7 @@ import pytest
 
 from demobot.demo.synthetic.generate import project
 
+
 def test_keyframes_follow_the_task_segments(sync_demo, sync_task):
     assert [k.label for k in sync_demo.keyframes] == [s.label for s in sync_task.segments]
     assert sync_demo.source == "synthetic" and sync_demo.num_frames == sync_demo.keyframes[-1].frame + 4

@@ -21,8 +21,9 @@ def test_retargeted_fingertips_follow_the_scaled_human_fingertips(sync_demo, sid
 
 
 def test_joint_limits_hold(sync_demo):
-    from demobot.robots.urdf import load_urdf
     import xml.etree.ElementTree as ET
+
+    from demobot.robots.urdf import load_urdf
 
     gt = sync_demo.ground_truth()
     m = FingertipIK(iters=20).retarget(gt["right_joints3d"][:10], "allegro_right")

@@ -48,3 +48,10 @@ def test_scale_and_stage_gating(ctx, builtin):
     assert torch.allclose(total, parts["goal"] + parts["reach"])
     with pytest.raises(Exception, match="unknown stages"):
         build("reach", stages=["flying"])
+
+
+def test_bonuses_pay_only_on_the_completing_step(ctx, builtin):
+    ctx.events["segment_success"] = torch.tensor([True, False])  # world 1 is inside the threshold, not done
+    assert build("goal_bonus", threshold=0.2).value(ctx).tolist() == [1.0, 0.0]
+    assert build("reach_bonus", threshold=0.5).value(ctx).tolist() == [1.0, 0.0]
+    assert build("switch_bonus").value(ctx).tolist() == [0.0, 0.0]  # no switch event in this task

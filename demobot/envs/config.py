@@ -1,0 +1,37 @@
+"""Settings of the residual-RL environment (conf/config.yaml ``env:`` and ``method:``)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+from demobot.errors import ConfigError
+
+
+@dataclass
+class EnvConfig:
+    decimation: int = 4  # physics substeps per control step (0.005 s physics -> 50 Hz control)
+    segment_timeout: float = 2.0  # a segment fails after this many times its demo duration ...
+    timeout_pad_s: float = 1.0  # ... plus this many seconds
+    delta_reach: float = 0.05  # m beyond the demo's own palm-to-object distance at the reach keyframe
+    delta_lift: float = 0.05  # m of the object's lowest keypoint above the table
+    delta_goal: float = 0.02  # m mean keypoint distance; the goal_threshold curriculum overrides it
+    drop_height: float = 0.01  # m: an object this low during an in-air goal segment was dropped
+    fall_height: float = 0.10  # m below the table top: the object left the table
+    sync_window_s: float = 0.5  # B_sync: both hands' goal events this close in time
+    # method (ablation switches)
+    motion_prior: bool = True
+    residual_clip: float | None = 0.25
+    temporal_segments: bool = True
+
+    @classmethod
+    def from_dicts(cls, env: dict, method: dict) -> "EnvConfig":
+        known = {f.name for f in fields(cls)}
+        merged = {**(env or {}), **(method or {})}
+        unknown = sorted(set(merged) - known)
+        if unknown:
+            raise ConfigError(f"env/method: unknown setting(s) {unknown}; known: {sorted(known)}")
+        cfg = cls(**merged)
+        if cfg.decimation < 1:
+            raise ConfigError(f"env.decimation must be >= 1, got {cfg.decimation}")
+        if cfg.residual_clip is not None and cfg.residual_clip <= 0:
+            raise ConfigError(f"method.residual_clip must be positive or null, got {cfg.residual_clip}")
+        return cfg

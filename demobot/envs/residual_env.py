@@ -1,0 +1,312 @@
+"""The residual-RL environment of report sec. 3.2 as a batched TorchRL ``EnvBase``.
+
+One world per batch entry, all on the simulator's device. Action = residual Delta_a [N, nu]; the
+executed joint target is a = a_demo + clip(Delta_a, +-residual_clip), clamped to the joint ranges,
+tracked through the actuator plug-in every physics substep. An episode walks the prior's temporal
+segments: reaching segment i's sub-goal advances to i+1 (its terminal state is offered to the reset
+plug-in) and a_demo restarts from that segment's first frame; finishing the last segment is success;
+a segment that times out (truncated: bootstrapped) or drops its object (terminated) fails.
+
+Observation (float32, see :attr:`obs_layout`): actuated q, q_dot, every object's keypoints (relative to
+the table top) and velocities, the one-hot segment id, the phase within the segment, the current and
+next demo action, and the current segment's sub-goal keypoints.
+"""
+from __future__ import annotations
+
+import torch
+from tensordict import TensorDict
+from torchrl.data import Categorical, Composite, Unbounded
+from torchrl.envs import EnvBase
+
+from demobot.components import Components
+from demobot.envs.config import EnvConfig
+from demobot.envs.prior import MotionPrior
+from demobot.envs.readout import SceneReader
+from demobot.envs.rewards import pair_rewards
+from demobot.envs.subgoals import GOAL, SubGoals
+from demobot.errors import ConfigError
+
+
+class ResidualEnv(EnvBase):
+    def __init__(self, comps: Components, prior: MotionPrior, cfg: EnvConfig):
+        sim = comps.sim
+        super().__init__(device=sim.device, batch_size=torch.Size([sim.num_worlds]))
+        self.c, self.sim, self.cfg, self.task = comps, sim, cfg, comps.task
+        if prior.num_segments != self.task.sub_goals:
+            raise ConfigError(f"env: the prior has {prior.num_segments} segments, task '{self.task.task_name}' "
+                              f"{self.task.sub_goals}")
+        dev, info = sim.device, sim.info
+        self.n, self.nu = sim.num_worlds, sim.nu
+        self.joint_names = info.actuator_joint_names()
+        self.reader = SceneReader(sim)
+        prior = prior.to(dev)
+        home = torch.as_tensor(info.home_qpos, dtype=torch.float32, device=dev)[self.reader.qpos_adr]
+        self.prior = prior if cfg.motion_prior else prior.without_demo(home)
+        self.subgoals = SubGoals(self.task, comps.scene, self.prior, dev)
+        self.dt = cfg.decimation * float(sim.model.opt.timestep)
+        S = self.prior.num_segments
+        self.seg_timeout = cfg.segment_timeout * self.prior.seg_duration.to(dev) + cfg.timeout_pad_s  # [S]
+        self.episode_timeout = cfg.segment_timeout * self.prior.duration + cfg.timeout_pad_s
+        rng = torch.as_tensor(info.joint_range, dtype=torch.float32, device=dev)
+        self.q_lo, self.q_hi = rng[:, 0], rng[:, 1]
+        self.hand_dims = [torch.as_tensor(r.actuator_ids[r.n_arm:], dtype=torch.long, device=dev) for r in info.robots]
+        self.open_pose = torch.zeros(self.nu, device=dev).clamp(self.q_lo, self.q_hi)
+        self.switch_from = None if self.task.switch_segment is None else self.task.switch_segment - 1
+        self.sync = "sync" in self.task.bonuses
+        # per-world episode state
+        z = dict(device=dev)
+        self.seg = torch.zeros(self.n, dtype=torch.long, **z)
+        self.seg_t = torch.zeros(self.n, **z)
+        self.start_seg = torch.zeros(self.n, dtype=torch.long, **z)
+        self.first_hit = torch.full((self.n, len(self.subgoals.pairs)), -1.0, **z)  # B_sync: time of each pair's goal
+        self.ep_return = torch.zeros(self.n, **z)
+        self.ep_len = torch.zeros(self.n, dtype=torch.long, **z)
+        self.success = torch.zeros(self.n, dtype=torch.bool, **z)
+        self.stats = EpisodeStats(list(comps.rewards.terms), dev)
+        self.obs_layout = self._layout(S)
+        self.obs_dim = sum(k for _, k in self.obs_layout)
+        self._make_specs()
+
+    # --- specs ------------------------------------------------------------------------------------
+    def _layout(self, S: int) -> list[tuple[str, int]]:
+        kp = [(f"{o}/keypoints", 3 * k) for o, k in self.reader.num_keypoints.items()]
+        vel = [(f"{o}/velocity", 6) for o in self.reader.objects]
+        goal = [(f"{o}/subgoal_keypoints", 3 * k) for o, k in self.reader.num_keypoints.items()]
+        return ([("q", self.nu), ("qd", self.nu)] + kp + vel + [("segment_onehot", S), ("phase", 1),
+                ("a_demo", self.nu), ("a_demo_next", self.nu)] + goal)
+
+    def _make_specs(self):
+        n, dev = self.n, self.device
+        self.observation_spec = Composite(observation=Unbounded((n, self.obs_dim), device=dev), shape=(n,), device=dev)
+        self.action_spec = Unbounded((n, self.nu), device=dev)
+        self.reward_spec = Unbounded((n, 1), device=dev)
+        flag = Categorical(2, (n, 1), dtype=torch.bool, device=dev)
+        self.done_spec = Composite(done=flag, terminated=flag.clone(), truncated=flag.clone(), shape=(n,), device=dev)
+
+    def _set_seed(self, seed):
+        if seed is not None:
+            self.c.generator.manual_seed(int(seed))
+        return seed
+
+    # --- thresholds and targets ------------------------------------------------------------------
+    def thresholds(self) -> dict:
+        th = {"delta_reach": self.cfg.delta_reach, "delta_lift": self.cfg.delta_lift, "delta_goal": self.cfg.delta_goal}
+        for cur in self.c.curricula.values():
+            th.update(cur.thresholds())
+        return th
+
+    def _clock(self) -> torch.Tensor:
+        """Time into the segment (temporal segments) or into the episode (no_segment), [N] s."""
+        return self.seg_t if self.cfg.temporal_segments else self.sim.get("time").float()
+
+    def demo_action(self, ahead: float = 0.0) -> torch.Tensor:
+        return self.prior.action(self.seg, self._clock() + ahead, self.cfg.temporal_segments)
+
+    def targets(self, residual: torch.Tensor) -> torch.Tensor:
+        clip = self.cfg.residual_clip
+        delta = residual if clip is None else residual.clamp(-clip, clip)
+        target = torch.minimum(torch.maximum(self.demo_action() + delta, self.q_lo), self.q_hi)
+        stage = self.prior.seg_stage[self.seg]
+        for r, dims in enumerate(self.hand_dims):  # curricula see each robot's stage only where it acts
+            stage_r = torch.where(self.subgoals.acting[self.seg, r], stage, -1)
+            for cur in self.c.curricula.values():
+                target = cur.modify_targets(target, stage_r, dims, self.open_pose[dims])
+        return target
+
+    # --- observation -----------------------------------------------------------------------------
+    def observe(self, rd=None) -> torch.Tensor:
+        rd = rd or self.reader.read()
+        top = torch.tensor([0.0, 0.0, self.subgoals.table_top], device=self.device)
+        S = self.prior.num_segments
+        onehot = torch.nn.functional.one_hot(self.seg, S).float()
+        if self.cfg.temporal_segments:
+            phase = self.seg_t / self.prior.seg_duration.to(self.device)[self.seg]
+        else:
+            onehot = torch.zeros_like(onehot)  # one monolithic trajectory: no segment conditioning
+            phase = self.sim.get("time").float() / self.prior.duration
+        parts = [rd.q, rd.qd]
+        parts += [(rd.kp[o] - top).flatten(1) for o in self.reader.objects]
+        parts += [rd.vel[o] for o in self.reader.objects]
+        parts += [onehot, phase.unsqueeze(1), self.demo_action(), self.demo_action(self.dt)]
+        parts += [(self.prior.goals[o][self.seg] - top).flatten(1) for o in self.reader.objects]
+        obs = torch.cat(parts, 1)
+        return torch.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)  # a faulted world is reset next
+
+    # --- reset -------------------------------------------------------------------------------------
+    def _reset(self, tensordict=None, **kwargs):
+        mask = None if tensordict is None else tensordict.get("_reset", None)
+        mask = torch.ones(self.n, dtype=torch.bool, device=self.device) if mask is None else mask.reshape(self.n)
+        self.reset_worlds(mask)
+        return self._reset_output()
+
+    def _reset_output(self) -> TensorDict:
+        false = torch.zeros(self.n, 1, dtype=torch.bool, device=self.device)
+        return TensorDict({"observation": self.observe(), "done": false, "terminated": false.clone(),
+                           "truncated": false.clone()}, batch_size=self.batch_size, device=self.device)
+
+    def reset_worlds(self, mask: torch.Tensor) -> None:
+        """Reset the masked worlds through the reset plug-in: failures may restart from a stored state."""
+        reset = self.c.reset
+        failed = mask & ~self.success
+        start = torch.zeros(self.n, dtype=torch.long, device=self.device)
+        ids_f, ids_s = failed.nonzero().squeeze(1), (mask & self.success).nonzero().squeeze(1)
+        if ids_f.numel():
+            start[ids_f] = reset.reset(self.sim, ids_f, failed_segment=self.seg[ids_f]).to(self.device)
+        if ids_s.numel():
+            start[ids_s] = reset.reset(self.sim, ids_s, failed_segment=None).to(self.device)
+        fresh = (mask & (start == 0)).nonzero().squeeze(1)
+        if fresh.numel():  # s0: the robots stand at the prior's first frame, so a_demo starts where they are
+            qpos = self.sim.get("qpos")[fresh].clone()
+            qpos[:, self.reader.qpos_adr] = self.prior.q[0].to(qpos.dtype)
+            self.sim.set("qpos", qpos, fresh)
+            self.sim.forward()
+        self.c.actuator.resample(mask)
+        self.seg = torch.where(mask, start, self.seg)
+        self.start_seg = torch.where(mask, start, self.start_seg)
+        zero = torch.zeros((), device=self.device)
+        self.seg_t = torch.where(mask, zero, self.seg_t)
+        self.first_hit[mask] = -1.0
+        self.ep_return = torch.where(mask, zero, self.ep_return)
+        self.ep_len = torch.where(mask, 0, self.ep_len)
+        self.success = self.success & ~mask
+
+    # --- step --------------------------------------------------------------------------------------
+    def _step(self, tensordict):
+        target = self.targets(tensordict.get("action"))
+        self.sim.step(self.cfg.decimation, self.c.actuator.control(target))
+        fault = self.sim.nan() | self.sim.overflow()
+        rd = self.reader.read()
+        seg, th = self.seg, self.thresholds()
+        pq = self.subgoals.quantities(rd, seg)
+        done_seg, hit = self.subgoals.reached(pq, seg, th)
+        self.seg_t = self.seg_t + self.dt
+        t = self._clock()
+        self.first_hit = torch.where(hit & (self.first_hit < 0), t.unsqueeze(1), self.first_hit)
+        events = {"segment_success": done_seg}
+        if self.sync:
+            hits = torch.where(self.subgoals.active[seg], self.first_hit, float("nan"))
+            spread = hits.nan_to_num(-1e9).amax(1) - hits.nan_to_num(1e9).amin(1)
+            several = self.subgoals.active[seg].sum(1) > 1
+            events["sync"] = done_seg & several & (spread < self.cfg.sync_window_s)
+        if self.switch_from is not None:
+            events["switch"] = done_seg & (seg == self.switch_from)
+        reward, parts = pair_rewards(self, rd, pq, seg, th, events)
+        reward = torch.where(fault, torch.zeros((), device=self.device), reward)
+
+        last = seg == self.prior.num_segments - 1
+        success = done_seg & last & ~fault
+        advance = done_seg & ~last & ~fault
+        if advance.any():
+            ids = advance.nonzero().squeeze(1)
+            self.c.reset.record_success(self.sim, ids, seg[ids])
+        self.seg = torch.where(advance, seg + 1, seg)
+        self.seg_t = torch.where(advance, torch.zeros((), device=self.device), self.seg_t)
+        self.first_hit[advance] = -1.0
+        kp_low = torch.stack([rd.kp[o][..., 2].min(-1).values for o in self.reader.objects], 1)
+        fell = (kp_low < self.subgoals.table_top - self.cfg.fall_height).any(1)
+        dropped = self.subgoals.dropped(pq, seg, self.cfg.drop_height) & ~done_seg
+        if self.cfg.temporal_segments:
+            timeout = self.seg_t > self.seg_timeout[self.seg]
+        else:
+            timeout = self.sim.get("time").float() > self.episode_timeout
+        terminated = success | fault | fell | dropped
+        truncated = timeout & ~terminated
+        self.success = success
+        self.ep_return += reward
+        self.ep_len += 1
+        done = terminated | truncated
+        in_goal = self.prior.seg_stage[seg] == GOAL
+        self.stats.step(reward, parts, fault, self.sim.overflow(), self.sim.nan(),
+                        goal_ok=done_seg & in_goal & ~fault, goal_fail=done & ~success & ~done_seg & in_goal)
+        if done.any():
+            self.stats.episodes(done, self.seg + success.long(), self.start_seg, success, self.ep_return,
+                                self.ep_len, fell | dropped, truncated)
+        return TensorDict({"observation": self.observe(rd), "reward": reward.unsqueeze(1),
+                           "done": done.unsqueeze(1), "terminated": terminated.unsqueeze(1),
+                           "truncated": truncated.unsqueeze(1)}, batch_size=self.batch_size, device=self.device)
+
+    # --- state for checkpoints -----------------------------------------------------------------------
+    def state_dict(self) -> dict:
+        return {"sim": {f: getattr(self.sim.snapshot(), f).cpu() for f in ("qpos", "qvel", "act", "ctrl",
+                                                                          "qacc_warmstart", "time")},
+                "episode": {k: getattr(self, k).cpu() for k in _EPISODE_FIELDS},
+                "actuator": {k: v.cpu() for k, v in self.c.actuator.state_dict().items()},
+                "reset": self.c.reset.state_dict(),
+                "curricula": {k: c.state_dict() for k, c in self.c.curricula.items()},
+                "generator": self.c.generator.get_state()}
+
+    def load_state_dict(self, state: dict) -> None:
+        from demobot.sim.base import SimState
+
+        self.sim.restore(SimState(**{k: v.to(self.device) for k, v in state["sim"].items()}))
+        for k in _EPISODE_FIELDS:
+            setattr(self, k, state["episode"][k].to(self.device))
+        self.c.actuator.load_state_dict({k: v.to(self.device) for k, v in state["actuator"].items()})
+        self.c.reset.load_state_dict(state["reset"])
+        for k, c in self.c.curricula.items():
+            c.load_state_dict(state["curricula"][k])
+        self.c.generator.set_state(state["generator"])
+
+
+_EPISODE_FIELDS = ("seg", "seg_t", "start_seg", "first_hit", "ep_return", "ep_len", "success")
+
+
+class EpisodeStats:
+    """What the trainer logs: per-step reward terms and faults, and each finished episode's outcome."""
+
+    def __init__(self, terms: list[str], device):
+        self.terms, self.device = terms, device
+        self.clear()
+
+    def clear(self):
+        z = lambda: torch.zeros((), device=self.device)  # noqa: E731
+        self.steps = 0
+        self.reward = z()
+        self.term_sums = {k: z() for k in self.terms}
+        self.faults, self.overflow, self.nan = z(), z(), z()
+        self.goal_ok, self.goal_fail = z(), z()
+        self.finished: list[dict] = []
+
+    def step(self, reward, parts, fault, overflow, nan, goal_ok, goal_fail):
+        self.goal_ok += goal_ok.sum()
+        self.goal_fail += goal_fail.sum()
+        self.steps += reward.numel()
+        self.reward += reward.sum()
+        for k, v in parts.items():
+            self.term_sums[k] += v.sum()
+        self.faults += fault.sum()
+        self.overflow += overflow.sum()
+        self.nan += nan.sum()
+
+    def episodes(self, done, subgoals, start, success, ret, length, dropped, timeout):
+        world = torch.arange(done.numel(), device=done.device)
+        self.finished.append({k: v[done].cpu() for k, v in (("world", world), ("subgoals", subgoals), ("start", start),
+                                                             ("success", success), ("return", ret),
+                                                             ("length", length), ("dropped", dropped),
+                                                             ("timeout", timeout))})
+
+    def pop(self) -> dict:
+        """Means since the last pop; episode metrics over the episodes that ended in that time."""
+        n = max(self.steps, 1)
+        out = {"reward/total": float(self.reward) / n,
+               **{f"reward/{k}": float(v) / n for k, v in self.term_sums.items()},
+               "faults/worlds_reset": float(self.faults), "faults/overflow": float(self.overflow),
+               "faults/nan": float(self.nan)}
+        attempts = float(self.goal_ok + self.goal_fail)
+        out["goal_success_rate"] = float(self.goal_ok) / attempts if attempts else 0.0  # drives goal_threshold
+        nan = float("nan")
+        out.update({"episodes": 0, "subgoals_reached": nan, "subgoals_reached_all": nan, "success_rate": nan,
+                    "episode_return": nan, "episode_length": nan, "dropped_rate": nan, "timeout_rate": nan})
+        if self.finished:
+            ep = {k: torch.cat([f[k] for f in self.finished]) for k in self.finished[0]}
+            s0 = ep["start"] == 0
+            out.update({
+                "episodes": int(len(ep["subgoals"])),
+                "subgoals_reached": float(ep["subgoals"][s0].float().mean()) if s0.any() else float("nan"),
+                "subgoals_reached_all": float(ep["subgoals"].float().mean()),
+                "success_rate": float(ep["success"].float().mean()),
+                "episode_return": float(ep["return"].mean()), "episode_length": float(ep["length"].float().mean()),
+                "dropped_rate": float(ep["dropped"].float().mean()), "timeout_rate": float(ep["timeout"].float().mean()),
+            })
+        self.clear()
+        return out

@@ -1,0 +1,33 @@
+"""Table-2 rewards of the environment: the configured terms summed over the (hand, object) pairs that act.
+
+Each pair of the task gets its own RewardContext (its hand, its object, the world's current sub-goal
+for that object) and the reward manager's terms; pairs not acting in a world's segment add nothing.
+Bonuses are event-driven: they pay on the step a segment is completed (``events['segment_success']``),
+once per acting hand.
+"""
+from __future__ import annotations
+
+import torch
+
+from demobot.rewards.base import RewardContext
+
+
+def pair_rewards(env, rd, pq, seg, thresholds: dict, events: dict) -> tuple[torch.Tensor, dict]:
+    """Total reward [N] and each term's contribution [N] for worlds in segments ``seg`` [N]."""
+    sg = env.subgoals
+    stage = env.prior.seg_stage[seg]
+    active = sg.active[seg]  # [N, P]
+    total = torch.zeros(env.n, device=env.device)
+    parts: dict[str, torch.Tensor] = {k: torch.zeros(env.n, device=env.device) for k in env.c.rewards.terms}
+    for p, (robot, obj) in enumerate(sg.pairs):
+        th = dict(thresholds, delta_reach=sg.reach_ref[seg, p] + thresholds["delta_reach"])
+        ctx = RewardContext(hand_pos=rd.palm[:, robot], fingertips=rd.tips[:, robot], object_com=rd.com[obj],
+                            object_surface=rd.surface[obj], object_keypoints=rd.kp[obj],
+                            goal_keypoints=env.prior.goals[obj][seg], object_height=pq.height[:, p],
+                            stage=stage, events=events, thresholds=th)
+        r, terms = env.c.rewards(ctx)
+        on = active[:, p].float()
+        total += on * r
+        for k, v in terms.items():
+            parts[k] += on * v
+    return total, parts

@@ -1,0 +1,1 @@
+"""Residual PPO: policy, normaliser, training loop, checkpoints, metrics and export."""

@@ -1,0 +1,17 @@
+"""Learning-rate rules for PPO."""
+from __future__ import annotations
+
+
+def adaptive_kl_lr(lr: float, kl: float, desired_kl: float, factor: float = 1.5, min_lr: float = 1e-5,
+                   max_lr: float = 1e-2) -> float:
+    """rsl_rl's adaptive schedule: shrink the step when the policy moved too far, grow it when it barely moved.
+
+    ``kl`` is the mean Gaussian KL between the rollout policy and the current one on a minibatch.
+    ``kl > 2 desired`` -> ``max(lr / factor, min_lr)``; ``0 < kl < desired / 2`` -> ``min(lr * factor, max_lr)``;
+    otherwise ``lr`` unchanged (as in rsl_rl, ``kl == 0``, an unchanged policy, is no reason to grow).
+    """
+    if kl > 2.0 * desired_kl:
+        return max(lr / factor, min_lr)
+    if 0.0 < kl < desired_kl / 2.0:
+        return min(lr * factor, max_lr)
+    return lr

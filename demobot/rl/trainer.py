@@ -1,0 +1,160 @@
+"""The training loop: rollouts of the residual env, PPO updates, metrics, checkpoints and resume.
+
+One iteration = ``ppo.num_steps_per_env`` control steps of every world (TorchRL's
+``step_and_maybe_reset`` resets finished worlds by mask), then one PPO update. A checkpoint holds
+everything the next iteration depends on — networks, optimizer, normalizers, the full simulator
+state of every world, episode bookkeeping, reset buffers, actuator draws, curricula and every RNG — so
+a resumed run logs the same metrics as one that was never interrupted (tested on the CPU backend).
+"""
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import fields
+from pathlib import Path
+
+import torch
+from tensordict import TensorDict
+from tqdm import tqdm
+
+from demobot.components import as_dict
+from demobot.rl.checkpoint import CheckpointDir, find_resume, load_checkpoint
+from demobot.rl.logger import MetricsLogger, read_metrics
+from demobot.rl.ppo import PPO, PPOConfig
+
+log = logging.getLogger("demobot.train")
+
+
+def ppo_config(cfg) -> PPOConfig:
+    raw = as_dict(cfg.get("ppo"))
+    known = {f.name for f in fields(PPOConfig)}
+    unknown = sorted(set(raw) - known)
+    if unknown:
+        from demobot.errors import ConfigError
+
+        raise ConfigError(f"ppo: unknown setting(s) {unknown}; known: {sorted(known)}")
+    if "seed" in known:
+        raw.setdefault("seed", int(cfg.get("seed", 0)))
+    if "hidden_dims" in raw:
+        raw["hidden_dims"] = tuple(raw["hidden_dims"])
+    return PPOConfig(**raw)
+
+
+def _rng_state(device) -> dict:
+    state = {"torch": torch.get_rng_state()}
+    if torch.device(device).type == "cuda":
+        state["cuda"] = torch.cuda.get_rng_state(torch.device(device))
+    return state
+
+
+def _set_rng_state(state: dict, device) -> None:
+    torch.set_rng_state(state["torch"])
+    if "cuda" in state and torch.device(device).type == "cuda":
+        torch.cuda.set_rng_state(state["cuda"], torch.device(device))
+
+
+class Trainer:
+    def __init__(self, cfg, env, run_dir: Path):
+        self.cfg, self.env, self.run_dir = cfg, env, Path(run_dir)
+        self.tcfg = cfg.train
+        self.ppo_cfg = ppo_config(cfg)
+        torch.manual_seed(int(cfg.seed))  # network initialisation and action sampling
+        self.ppo = PPO(env.obs_dim, env.nu, self.ppo_cfg, env.device)
+        self.ckpt = CheckpointDir(self.run_dir / "checkpoints", keep=int(self.tcfg.keep_checkpoints))
+        self.iteration, self.env_steps = 0, 0
+        self.td = None
+        rows = self._maybe_resume()
+        lcfg = as_dict(cfg.get("logger") or {"name": "csv"})
+        backend = lcfg.pop("name", "csv")  # the config group's selector, not wandb's run name
+        run_name = f"{env.task.task_name}/{_ablation()}/seed{cfg.seed}"
+        self.logger = MetricsLogger(self.run_dir, backend=backend, resume_rows=rows,
+                                    wandb={"name": run_name, "config": as_dict(cfg.get("ppo")), **lcfg})
+
+    # --- resume ------------------------------------------------------------------------------------
+    def _maybe_resume(self):
+        try:
+            patterns = list(self.tcfg.get("resume_search") or [])
+        except Exception:  # noqa: BLE001 - composed outside a Hydra app: no ${hydra:...} to resolve
+            patterns = []
+        candidates = sorted({Path(p) for pattern in patterns for p in Path().glob(pattern)
+                             if Path(p).resolve() != self.run_dir.resolve()})
+        path = find_resume(self.tcfg.get("resume"), candidates)
+        if path is None:
+            self.td = self.env.reset()
+            return None
+        state = load_checkpoint(path, map_location="cpu")
+        self.load_state(state)
+        run = Path(path).parent.parent
+        log.info("resuming from %s (iteration %d)", path, self.iteration)
+        return read_metrics(run / "metrics.csv", upto_step=self.iteration) if (run / "metrics.csv").exists() else []
+
+    def state(self) -> dict:
+        return {"iteration": self.iteration, "env_steps": self.env_steps, "ppo": self.ppo.state_dict(),
+                "env": self.env.state_dict(), "td": self.td.cpu().to_dict(), "rng": _rng_state(self.env.device),
+                "task": self.env.task.task_name, "obs_dim": self.env.obs_dim}
+
+    def load_state(self, state: dict) -> None:
+        from demobot.rl.checkpoint import CheckpointError
+
+        if state.get("task") != self.env.task.task_name or state.get("obs_dim") != self.env.obs_dim:
+            raise CheckpointError(f"checkpoint of task '{state.get('task')}' (obs {state.get('obs_dim')}) does not "
+                                  f"fit task '{self.env.task.task_name}' (obs {self.env.obs_dim})")
+        self.iteration, self.env_steps = int(state["iteration"]), int(state["env_steps"])
+        self.ppo.load_state_dict(state["ppo"])
+        self.env.load_state_dict(state["env"])
+        self.td = TensorDict(state["td"], batch_size=self.env.batch_size).to(self.env.device)
+        _set_rng_state(state["rng"], self.env.device)
+
+    # --- loop ----------------------------------------------------------------------------------------
+    def collect(self) -> TensorDict:
+        steps = []
+        for _ in range(self.ppo_cfg.num_steps_per_env):
+            td = self.ppo.act(self.td)
+            out, self.td = self.env.step_and_maybe_reset(td)
+            steps.append(out)
+        return torch.stack(steps, dim=1)  # [N, T]
+
+    def run(self, iterations: int | None = None) -> list[dict]:
+        total = int(iterations if iterations is not None else self.tcfg.iterations)
+        every = max(1, int(self.tcfg.checkpoint_every))
+        bar = tqdm(range(self.iteration, total), initial=self.iteration, total=total, unit="it",
+                   desc=f"train {self.env.task.task_name} ({self.env.sim.name}, {self.env.n} worlds)")
+        for _ in bar:
+            t0 = time.perf_counter()
+            batch = self.collect()
+            if self.env.device.type == "cuda":
+                torch.cuda.synchronize()
+            t_collect = time.perf_counter() - t0
+            stats = self.ppo.update(batch)
+            if self.env.device.type == "cuda":
+                torch.cuda.synchronize()
+            wall = time.perf_counter() - t0
+            ep = self.env.stats.pop()
+            for cur in self.env.c.curricula.values():
+                cur.update(ep)
+            self.iteration += 1
+            n = batch.numel()
+            self.env_steps += n
+            row = {"iteration": self.iteration, "env_steps": self.env_steps, **ep,
+                   **{f"ppo/{k}": v for k, v in stats.items()}, **_thresholds(self.env),
+                   "fps/env_steps_per_s": n / wall, "fps/collect_steps_per_s": n / t_collect,
+                   "fps/physics_steps_per_s": n * self.env.cfg.decimation / t_collect}
+            self.logger.log(row, step=self.iteration)
+            bar.set_postfix(sps=f"{n / wall:,.0f}", subgoals=f"{ep.get('subgoals_reached', float('nan')):.2f}")
+            if self.iteration % every == 0 or self.iteration == total:
+                self.ckpt.save(self.iteration, self.state())
+        self.logger.close()
+        return self.logger.rows
+
+
+def _ablation() -> str:
+    try:
+        from hydra.core.hydra_config import HydraConfig
+
+        return HydraConfig.get().runtime.choices.get("ablation", "none")
+    except Exception:  # noqa: BLE001 - not inside a Hydra app
+        return "run"
+
+
+def _thresholds(env) -> dict:
+    return {f"curriculum/{k}": float(v) for k, v in env.thresholds().items()}

@@ -1,0 +1,75 @@
+"""Stage ``eval``: success rate and sub-goals reached over episodes from randomized initial object poses."""
+from __future__ import annotations
+
+import logging
+import warnings
+from pathlib import Path
+
+import torch
+
+from demobot.components import as_dict
+from demobot.stages.train import processed_dir
+from demobot.utils.io import write_atomic, write_json
+
+log = logging.getLogger("demobot.eval")
+
+
+def _policy(cfg, env, run_dir: Path):
+    """The deterministic policy to evaluate and where it came from (zero residual = replay of the prior)."""
+    from demobot.rl.checkpoint import CheckpointDir, load_checkpoint
+
+    path, state = cfg.eval.get("checkpoint"), None
+    if path:
+        state = load_checkpoint(path)
+    elif cfg.train.enabled:
+        found = CheckpointDir(run_dir / "checkpoints").latest_loadable()
+        path, state = found if found else (None, None)
+    if state is None:
+        if cfg.train.enabled:
+            warnings.warn(f"eval: no checkpoint in {run_dir}/checkpoints; evaluating the prior (zero residual)")
+        return (lambda obs: torch.zeros(obs.shape[0], env.nu, device=obs.device)), "prior replay (zero residual)"
+    from demobot.rl.ppo import PPO
+    from demobot.rl.trainer import ppo_config
+
+    ppo = PPO(env.obs_dim, env.nu, ppo_config(cfg), env.device)
+    ppo.load_state_dict(state["ppo"])
+    return ppo.act_inference, str(path)
+
+
+def run_eval(cfg, run_dir: Path) -> dict:
+    from demobot.envs.build import make_env
+    from demobot.rl.evaluate import evaluate
+
+    run_dir = Path(run_dir)
+    episodes = int(cfg.eval.episodes)
+    n = int(cfg.eval.num_envs or episodes)
+    reset = {k: v for k, v in as_dict(cfg.reset).items() if k in ("pos_noise", "rot_noise")}
+    env = make_env(cfg, min(n, episodes), processed_dir(cfg, run_dir), reset_cfg={"name": "initial", **reset})
+    policy, source = _policy(cfg, env, run_dir)
+    res = evaluate(env, policy, episodes)
+    frames = res.pop("qpos_world0")
+    summary = {"stage": "eval", "task": env.task.task_name, "policy": source, "sim": env.sim.name, **res}
+    if cfg.eval.video:
+        from demobot.utils.video import RenderUnavailable, render_qpos
+
+        try:
+            import numpy as np
+
+            render_qpos(env.sim.model, np.stack(frames), run_dir / "rollout.mp4", fps=round(1 / env.dt),
+                        camera=cfg.eval.video_camera)
+            summary["video"] = str(run_dir / "rollout.mp4")
+        except RenderUnavailable as e:
+            warnings.warn(f"eval: no video ({e})")
+            summary["video"] = None
+    write_json(run_dir / "eval.json", summary)
+    write_atomic(run_dir / "eval.md", _markdown(summary))
+    return summary
+
+
+def _markdown(s: dict) -> str:
+    return (f"# Eval: {s['task']}\n\npolicy: {s['policy']}  \nsim: {s['sim']}  \n"
+            f"episodes: {s['episodes']} from randomized initial object poses (s0)\n\n"
+            f"| sub-goals reached (mean ± std) | success rate |\n|---|---|\n"
+            f"| {s['subgoals_reached_mean']:.2f} ± {s['subgoals_reached_std']:.2f} / {s['sub_goals']} | "
+            f"{100 * s['success_rate']:.0f} % |\n\nper episode: {s['per_episode']['subgoals']}\n"
+            + (f"\nvideo: {Path(s['video']).name}\n" if s.get("video") else ""))

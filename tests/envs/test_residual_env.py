@@ -1,0 +1,156 @@
+"""The residual environment on CPU MuJoCo with the short sync demo's processed artifact."""
+import pytest
+import torch
+from torchrl.envs.utils import check_env_specs
+
+from demobot.envs.build import make_env
+from demobot.pipeline.artifact import ArtifactError
+from tests.conftest import compose_config
+
+
+def env_for(art, *overrides, n=2):
+    cfg = compose_config("+task=sync", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0", *overrides)
+    return make_env(cfg, n, art)
+
+
+@pytest.fixture(scope="module")
+def env(sync_processed):
+    return env_for(sync_processed)
+
+
+def test_specs_and_observation_layout(env):
+    check_env_specs(env)
+    assert env.obs_dim == sum(k for _, k in env.obs_layout) == 268  # 46 q, 46 qd, 2 objects, 5 segments, ...
+    td = env.reset()
+    assert td["observation"].shape == (2, env.obs_dim) and torch.isfinite(td["observation"]).all()
+
+
+def test_s0_stands_at_the_priors_first_frame(env):
+    env.reset()
+    q = env.reader.read().q
+    assert torch.allclose(q, env.prior.q[0].expand_as(q), atol=1e-5)
+
+
+def test_residual_is_clipped_to_a_quarter_radian(env):
+    env.reset()
+    env.seg[:] = 2  # a goal segment: the pre-grasp curriculum leaves the hands alone
+    base = env.demo_action()
+    target = env.targets(torch.ones(2, env.nu))
+    expect = torch.minimum(base + 0.25, env.q_hi)
+    assert torch.allclose(target, expect)
+    free = env_for(env.prior.source, "ablation=no_clip")
+    free.reset()
+    free.seg[:] = 2
+    assert torch.allclose(free.targets(torch.ones(2, free.nu)), torch.minimum(free.demo_action() + 1.0, free.q_hi))
+
+
+def test_pre_grasp_holds_the_acting_hands_open_while_reaching(env):
+    env.reset()  # segment 0 is "reach": both hands act
+    target = env.targets(torch.zeros(2, env.nu))
+    for dims in env.hand_dims:
+        assert torch.allclose(target[:, dims], env.open_pose[dims].expand(2, -1))
+
+
+def test_no_prior_replaces_the_demo_by_the_home_pose(sync_processed):
+    e = env_for(sync_processed, "ablation=no_prior")
+    e.reset()
+    home = torch.as_tensor(e.sim.info.home_qpos, dtype=torch.float32)[e.reader.qpos_adr]
+    assert torch.allclose(e.demo_action(), home.expand(2, -1))
+    assert e.cfg.residual_clip is None
+
+
+def test_no_segment_indexes_the_demo_by_global_time(sync_processed):
+    e = env_for(sync_processed, "ablation=no_segment")
+    e.reset()
+    e.seg[:] = 3
+    frame = 10
+    e.sim.set("time", torch.full((2,), frame / e.prior.fps, dtype=torch.float64))
+    assert torch.allclose(e.demo_action(), e.prior.q[frame].expand(2, -1), atol=1e-5)
+    seg_env = env_for(sync_processed)
+    seg_env.reset()
+    seg_env.seg[:] = 3
+    start = int(seg_env.prior.seg_start[3])
+    assert torch.allclose(seg_env.demo_action(), seg_env.prior.q[start].expand(2, -1))  # restarts at the segment
+
+
+def test_reaching_a_sub_goal_advances_pays_the_bonus_and_stores_the_state(sync_processed):
+    e = env_for(sync_processed, "env.delta_reach=1.0", "reset.p_init=0.0")  # every hand is "within reach"
+    td = e.reset()
+    td["action"] = torch.zeros(2, e.nu)
+    out, td = e.step_and_maybe_reset(td)
+    assert e.seg.tolist() == [1, 1]
+    # r_reach (dense, both pairs) + B_reach 50 per acting hand, paid on the completing step
+    stats = e.stats.pop()
+    assert stats["reward/reach_bonus"] == pytest.approx(100.0)
+    assert out["next", "reward"].min() > 100.0
+    assert int(e.c.reset.count[0]) == 2  # both worlds' terminal states of segment 0 are in the buffer
+
+
+def test_timeout_truncates_and_success_gated_reset_resumes_from_the_stored_state(sync_processed):
+    e = env_for(sync_processed, "env.delta_reach=1.0", "reset.p_init=0.0", "env.segment_timeout=0.0",
+                "env.timeout_pad_s=0.05")
+    td = e.reset()
+    td["action"] = torch.zeros(2, e.nu)
+    out, td = e.step_and_maybe_reset(td)  # reach completes at once -> segment 1 ("lift")
+    for _ in range(3):  # 0.05 s = 2.5 control steps: lift times out
+        td["action"] = torch.zeros(2, e.nu)
+        out, td = e.step_and_maybe_reset(td)
+        if out["next", "done"].all():
+            break
+    assert out["next", "truncated"].all() and not out["next", "terminated"].any()
+    assert e.start_seg.tolist() == [1, 1] and e.seg.tolist() == [1, 1]  # p_init = 0: from S_0's terminal state
+    ep = e.stats.pop()
+    assert ep["timeout_rate"] == 1.0 and ep["subgoals_reached_all"] == 1.0
+
+
+def test_an_object_on_the_table_in_an_in_air_goal_segment_is_a_drop(sync_processed):
+    e = env_for(sync_processed)
+    td = e.reset()
+    e.seg[:] = 2  # "align": the sub-goal holds both objects in the air; they still lie on the table
+    td["action"] = torch.zeros(2, e.nu)
+    out, _ = e.step_and_maybe_reset(td)
+    assert out["next", "terminated"].all()
+    assert e.stats.pop()["dropped_rate"] == 1.0
+
+
+def test_a_nan_world_is_reset_and_counted_never_crashes(sync_processed):
+    e = env_for(sync_processed)
+    td = e.reset()
+    qvel = e.sim.get("qvel").clone()
+    qvel[1, 0] = float("nan")
+    e.sim.set("qvel", qvel)
+    td["action"] = torch.zeros(2, e.nu)
+    out, td = e.step_and_maybe_reset(td)
+    assert out["next", "terminated"].tolist() == [[False], [True]]
+    assert out["next", "reward"][1].item() == 0.0 and torch.isfinite(out["next", "observation"]).all()
+    assert torch.isfinite(e.sim.get("qvel")).all()  # world 1 was reset
+    assert e.stats.pop()["faults/worlds_reset"] >= 1
+
+
+def test_state_dict_round_trip_replays_identically(sync_processed):
+    e = env_for(sync_processed, "reset.pos_noise=0.1")
+    td = e.reset()
+    torch.manual_seed(0)
+    for _ in range(3):
+        td["action"] = 0.1 * torch.randn(2, e.nu)
+        _, td = e.step_and_maybe_reset(td)
+    state = e.state_dict()
+    actions = [0.1 * torch.randn(2, e.nu) for _ in range(4)]
+
+    def run(td):
+        obs = []
+        for a in actions:
+            td["action"] = a
+            _, td = e.step_and_maybe_reset(td)
+            obs.append(td["observation"].clone())
+        return torch.stack(obs)
+
+    first = run(td.clone())
+    e.load_state_dict(state)
+    assert torch.equal(run(td.clone()), first)
+
+
+def test_an_artifact_of_another_task_is_refused(sync_processed):
+    cfg = compose_config("+task=async", "sim=mujoco")
+    with pytest.raises(ArtifactError, match="processed for task 'sync', not 'async'"):
+        make_env(cfg, 1, sync_processed)
