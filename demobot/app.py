@@ -19,11 +19,11 @@ CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
 
 def run(cfg: DictConfig, run_dir: Path) -> dict:
     plugin_loader.load_all(cfg.plugins.modules, cfg.plugins.paths)
-    from demobot.stages import STAGES
+    from demobot.stages import STAGES, get_stage
 
     if cfg.stage not in STAGES:
         raise DemoBotError(f"unknown stage '{cfg.stage}': available {sorted(STAGES)}")
-    result = STAGES[cfg.stage](cfg, run_dir)
+    result = get_stage(cfg.stage)(cfg, run_dir)
     log.info("%s done: %s", cfg.stage, run_dir)
     return result
 

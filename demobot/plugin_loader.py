@@ -46,9 +46,22 @@ ENTRY_POINT_GROUP = "demobot.plugins"
 _loaded: set[str] = set()
 
 
+UNAVAILABLE: dict[str, str] = {}  # built-in plug-in module -> the missing third-party package
+
+
 def load_builtin() -> None:
+    """Import DemoBot's own plug-ins. One whose third-party dependency is not installed (the GPU machine
+    has no scipy, trimesh, OpenCV, pinocchio) is skipped with a warning: runs that do not use it go on."""
     for m in BUILTIN_MODULES:
-        importlib.import_module(m)
+        if m in UNAVAILABLE:
+            continue
+        try:
+            importlib.import_module(m)
+        except ModuleNotFoundError as e:
+            if e.name is None or e.name.split(".")[0] == "demobot":
+                raise
+            UNAVAILABLE[m] = e.name
+            warnings.warn(f"built-in plug-in module {m} unavailable: no module named '{e.name}'", stacklevel=2)
 
 
 def _import_plugin(module: str, source: str) -> None:

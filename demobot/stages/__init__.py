@@ -1,22 +1,20 @@
-"""Stages of a run, chosen by ``stage=``. Each takes the resolved config and the run folder."""
-from demobot.stages.demo import run_demo
-from demobot.stages.eval import run_eval
-from demobot.stages.process import run_process
-from demobot.stages.scene_check import run_scene_check
-from demobot.stages.train import run_train
-from demobot.utils.io import write_json
+"""Stages of a run, chosen by ``stage=``. Each takes the resolved config and the run folder.
+
+Stages are imported when they run, so a machine that only trains (the GPU machine) does not need what
+the demonstration pipeline imports (OpenCV, scipy, trimesh, pinocchio).
+"""
+import importlib
+
+STAGES = {
+    "scene": "demobot.stages.scene_check:run_scene_check",
+    "demo": "demobot.stages.demo:run_demo",
+    "process": "demobot.stages.process:run_process",
+    "train": "demobot.stages.train:run_train",
+    "eval": "demobot.stages.eval:run_eval",
+    "all": "demobot.stages.all:run_all",
+}
 
 
-def run_all(cfg, run_dir):
-    """demo -> process -> train -> eval."""
-    demo = run_demo(cfg, run_dir)
-    processed = run_process(cfg, run_dir)
-    train = run_train(cfg, run_dir)
-    evaluation = run_eval(cfg, run_dir)
-    summary = {"stage": "all", "demo": demo, "process": processed, "train": train, "eval": evaluation}
-    write_json(run_dir / "summary.json", summary)  # replaces the per-stage summaries
-    return summary
-
-
-STAGES = {"scene": run_scene_check, "demo": run_demo, "process": run_process, "train": run_train,
-          "eval": run_eval, "all": run_all}
+def get_stage(name: str):
+    module, fn = STAGES[name].split(":")
+    return getattr(importlib.import_module(module), fn)
