@@ -43,6 +43,7 @@ train:                # stage `train`: residual PPO (demobot/rl/trainer.py)
   iterations: 10
   checkpoint_every: 5
   keep_checkpoints: 3
+  time_limit_s: null  # stop cleanly after this many seconds (checkpoint written; continue with resume)
   resume: null        # a checkpoint file, a run folder, or auto (the newest of this task/ablation/seed)
   resume_search:      # where resume=auto looks (relative to the working directory)
     - outputs/${oc.select:task.task_name,no_task}/${hydra:runtime.choices.ablation}/seed${seed}/*

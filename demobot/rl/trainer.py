@@ -117,6 +117,8 @@ class Trainer:
     def run(self, iterations: int | None = None) -> list[dict]:
         total = int(iterations if iterations is not None else self.tcfg.iterations)
         every = max(1, int(self.tcfg.checkpoint_every))
+        limit = self.tcfg.get("time_limit_s")  # stop cleanly (checkpoint, summary) before a machine's limit
+        start = time.perf_counter()
         bar = tqdm(range(self.iteration, total), initial=self.iteration, total=total, unit="it",
                    desc=f"train {self.env.task.task_name} ({self.env.sim.name}, {self.env.n} worlds)")
         for _ in bar:
@@ -141,8 +143,13 @@ class Trainer:
                    "fps/physics_steps_per_s": n * self.env.cfg.decimation / t_collect}
             self.logger.log(row, step=self.iteration)
             bar.set_postfix(sps=f"{n / wall:,.0f}", subgoals=f"{ep.get('subgoals_reached', float('nan')):.2f}")
-            if self.iteration % every == 0 or self.iteration == total:
+            out_of_time = limit is not None and time.perf_counter() - start > float(limit)
+            if self.iteration % every == 0 or self.iteration == total or out_of_time:
                 self.ckpt.save(self.iteration, self.state())
+            if out_of_time:
+                log.info("train.time_limit_s=%s reached at iteration %d; resume with train.resume", limit,
+                         self.iteration)
+                break
         self.logger.close()
         return self.logger.rows
 

@@ -1,0 +1,115 @@
+"""Physics, environment and training throughput of the residual env, with the CPU backend's figure from the same run.
+
+    python benchmarks/train_throughput.py --scene .bench/train_sync_scene.pkl --processed .bench/processed_sync \
+        --worlds 4096,8192,16384 --out results/
+
+For each world count on ``--sim`` (default mujoco_warp on CUDA): physics steps/s (the actuator model
+and ``sim.step`` alone, ``decimation`` substeps per control step), environment steps/s
+(``step_and_maybe_reset`` with random residuals: physics + observations + rewards + sub-goals +
+resets) and training steps/s (one PPO iteration: 24 policy steps per world + the update). Then the
+same three on the CPU backend (``sim=mujoco``, one thread per core) for the ratio. Warm-up first;
+timed after ``torch.cuda.synchronize()``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import torch  # noqa: E402
+
+
+def _sync(device):
+    if torch.device(device).type == "cuda":
+        torch.cuda.synchronize()
+
+
+def measure(cfg_overrides: list[str], processed: str, n: int, steps: int, iterations: int) -> dict:
+    from hydra import compose, initialize_config_dir
+
+    from demobot import plugin_loader
+    from demobot.app import CONF_DIR
+    from demobot.envs.build import make_env
+    from demobot.rl.trainer import Trainer
+
+    plugin_loader.load_builtin()
+    with initialize_config_dir(CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=["+task=sync", *cfg_overrides, "train.export=false"])
+    env = make_env(cfg, n, processed)
+    dev = env.device
+    target = env.demo_action()
+    control = env.c.actuator.control(target)
+    for _ in range(3):  # warm-up: kernel compilation, graph capture
+        env.sim.step(env.cfg.decimation, control)
+    _sync(dev)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        env.sim.step(env.cfg.decimation, control)
+    _sync(dev)
+    physics = n * steps * env.cfg.decimation / (time.perf_counter() - t0)
+
+    td = env.reset()
+    for _ in range(3):
+        td["action"] = 0.05 * torch.randn(n, env.nu, device=dev)
+        _, td = env.step_and_maybe_reset(td)
+    _sync(dev)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        td["action"] = 0.05 * torch.randn(n, env.nu, device=dev)
+        _, td = env.step_and_maybe_reset(td)
+    _sync(dev)
+    env_sps = n * steps / (time.perf_counter() - t0)
+
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        trainer = Trainer(cfg, env, Path(tmp))
+        trainer.run(iterations=1)  # warm-up
+        t0 = time.perf_counter()
+        trainer.run(iterations=1 + iterations)
+        _sync(dev)
+        train_sps = n * trainer.ppo_cfg.num_steps_per_env * iterations / (time.perf_counter() - t0)
+    return {"worlds": n, "sim": env.sim.name, "device": str(dev), "physics_steps_per_s": physics,
+            "env_steps_per_s": env_sps, "train_steps_per_s": train_sps}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scene", required=True, help="scene file written by Scene.save")
+    ap.add_argument("--processed", required=True, help="processed-demo folder of the sync task")
+    ap.add_argument("--worlds", default="4096,8192,16384")
+    ap.add_argument("--sim", default="mujoco_warp")
+    ap.add_argument("--cpu-worlds", type=int, default=64)
+    ap.add_argument("--steps", type=int, default=50)
+    ap.add_argument("--iterations", type=int, default=3)
+    ap.add_argument("--out", default=None)
+    args = ap.parse_args()
+    common = [f"scene_file={args.scene}"]
+    gpu = "cuda" if torch.cuda.is_available() else "cpu"
+    rows = []
+    for n in [int(x) for x in args.worlds.split(",") if x]:
+        rows.append(measure(common + [f"sim={args.sim}", f"device={gpu}"], args.processed, n, args.steps,
+                            args.iterations))
+        print(json.dumps(rows[-1]), flush=True)
+    cpu = measure(common + ["sim=mujoco", "device=cpu"], args.processed, args.cpu_worlds, max(5, args.steps // 5), 1)
+    print(json.dumps(cpu), flush=True)
+    for r in rows:
+        for k in ("physics_steps_per_s", "env_steps_per_s", "train_steps_per_s"):
+            r[k.replace("_per_s", "_vs_cpu")] = r[k] / cpu[k]
+    card = torch.cuda.get_device_name(0) if torch.cuda.is_available() else platform.processor()
+    result = {"card": card, "cpu_cores": os.cpu_count(), "cpu_backend": cpu, "rows": rows,
+              "torch": torch.__version__}
+    print(json.dumps(result, indent=2))
+    if args.out:
+        Path(args.out).mkdir(parents=True, exist_ok=True)
+        (Path(args.out) / "train_throughput.json").write_text(json.dumps(result, indent=2))
+
+
+if __name__ == "__main__":
+    main()
