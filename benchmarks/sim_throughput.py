@@ -46,34 +46,40 @@ def sync(device):
         torch.cuda.synchronize()
 
 
+# What the CPU measurements are timed with. "process" counts only this process's CPU time: on a shared
+# CPU machine (other jobs on the same cores) it keeps their load out of the steps/s; a GPU needs "wall".
+CLOCK = {"wall": time.perf_counter, "process": time.process_time}
+clock = CLOCK["wall"]
+
+
 def cpu_single_thread(scene: Scene, seconds: float) -> float:
     m = scene.model
     d = mujoco.MjData(m)
     mujoco.mj_resetDataKeyframe(m, d, 0)
     for _ in range(50):
         mujoco.mj_step(m, d)
-    n, t0 = 0, time.perf_counter()
-    while time.perf_counter() - t0 < seconds:
+    n, t0 = 0, clock()
+    while clock() - t0 < seconds:
         for _ in range(100):
             mujoco.mj_step(m, d)
         n += 100
-    return n / (time.perf_counter() - t0)
+    return n / (clock() - t0)
 
 
 def timed_steps(sim, substeps: int, seconds: float, control=None) -> tuple[float, int]:
     sim.step(substeps, control)  # warm-up: compiles kernels and captures graphs
     sim.step(substeps, control)
     sync(sim.device)
-    reps, t0 = 0, time.perf_counter()
+    reps, t0 = 0, clock()
     while True:
         sim.step(substeps, control)
         reps += 1
         if reps % 10 == 0 or sim.device.type == "cpu":
             sync(sim.device)
-            if time.perf_counter() - t0 >= seconds:
+            if clock() - t0 >= seconds:
                 break
     sync(sim.device)
-    return sim.num_worlds * substeps * reps / (time.perf_counter() - t0), reps
+    return sim.num_worlds * substeps * reps / (clock() - t0), reps
 
 
 def main() -> None:
@@ -89,7 +95,14 @@ def main() -> None:
     ap.add_argument("--njmax", type=int, default=256)
     ap.add_argument("--device", default="cuda" if torch.cuda.is_available() else "cpu")
     ap.add_argument("--out", help="folder for sim_throughput.json and .md")
+    ap.add_argument("--clock", choices=sorted(CLOCK), default="wall",
+                    help="process: CPU time of this process (shared CPU machines; not for --device cuda)")
     args = ap.parse_args()
+    global clock
+    if args.clock == "process" and (args.device != "cpu" or "mujoco" in args.backends.split(",")):
+        # a GPU runs asynchronously, and the thread pool's CPU time is the sum over its threads
+        ap.error("--clock process: use it with --device cpu and without the mujoco (thread pool) backend")
+    clock = CLOCK[args.clock]
 
     def save():  # after every measurement, so a run cut short still leaves its rows
         if args.out:
@@ -108,7 +121,8 @@ def main() -> None:
     m = scene.model
     card = torch.cuda.get_device_name(0) if torch.cuda.is_available() else platform.processor() or "cpu"
     res = {"task": args.task, "nq": m.nq, "nv": m.nv, "nu": m.nu, "ngeom": m.ngeom, "card": card,
-           "cpu_cores": os.cpu_count(), "mujoco": mujoco.__version__, "torch": torch.__version__, "rows": []}
+           "cpu_cores": os.cpu_count(), "mujoco": mujoco.__version__, "torch": torch.__version__,
+           "clock": args.clock, "rows": []}
     base = cpu_single_thread(scene, args.seconds)
     res["cpu_single_thread_steps_per_s"] = base
     print(f"baseline: CPU MuJoCo, 1 thread: {base:,.0f} steps/s", flush=True)
@@ -136,7 +150,9 @@ def main() -> None:
             sps, reps = timed_steps(sim, args.substeps, args.seconds)
             row = {"backend": "mujoco_warp", "worlds": w, "steps_per_s": sps, "ratio": sps / base,
                    "first_step_s": first, "contacts_mean": float(sim.contact_count().float().mean()),
-                   "overflowed_worlds": int(sim.overflow().sum()), "nan_worlds": int(sim.nan().sum())}
+                   "overflowed_worlds": int(sim.overflow().sum()), "nan_worlds": int(sim.nan().sum()),
+                   # geom pairs the broad phase tests per world and substep (collider choices change it)
+                   "broadphase_pairs": int(sim.m.nxn_geom_pair_filtered.shape[0])}
             res["rows"].append(row)
             save()
             print(f"mujoco_warp, {w} worlds: {sps:,.0f} steps/s ({sps / base:.1f}x); first step {first:.1f}s, "

@@ -1,9 +1,12 @@
-"""Parametric task objects as convex pieces (for collision) plus one visual mesh and keypoints.
+"""Parametric task objects: a visual mesh of convex pieces, primitive colliders and keypoints.
 
-MuJoCo collides a mesh through its convex hull, so a base with a hole is built from convex prisms
-around the hole. Keypoints follow the report (sec. 4.2): three points on the principal axis of an
-axis-symmetric object, otherwise the corners of its bounding box. Object frame: origin at the centre
-of the bottom face, z up along the object's axis.
+``pieces`` are the exact shape (convex prisms around a round hole for the base): they make the visual
+mesh and give the mass and inertia. The simulator collides the objects through ``colliders``, boxes
+and cylinders, because MuJoCo Warp runs a mesh collider through GJK/EPA with a mesh support function
+and every convex piece is one more geom in the broad phase (17 for the base, 5 as boxes). Keypoints
+follow the report (sec. 4.2): three points on the principal axis of an axis-symmetric object,
+otherwise the corners of its bounding box. Object frame: origin at the centre of the bottom face,
+z up along the object's axis.
 """
 from __future__ import annotations
 
@@ -14,17 +17,21 @@ import numpy as np
 import trimesh
 
 from demobot.errors import ConfigError
+from demobot.scene.colliders import Primitive
+
+_IDENTITY = (1.0, 0.0, 0.0, 0.0)
 
 
 @dataclass
 class ObjectAsset:
     name: str
-    pieces: list[trimesh.Trimesh]  # convex collision pieces, object frame, metres
+    pieces: list[trimesh.Trimesh]  # convex pieces of the exact shape (visual, mass), object frame, metres
     keypoints: np.ndarray  # [K, 3] in the object frame
     axis_symmetric: bool
     density: float = 500.0  # kg/m^3 (PLA prints at ~20 % infill weigh about this)
     params: dict = field(default_factory=dict)
     axis: np.ndarray | None = None  # [2,3] object frame: the shaft (bottom, top) or the hole (floor, mouth)
+    colliders: list[Primitive] = field(default_factory=list)  # what the simulator collides, object frame
 
     @property
     def visual(self) -> trimesh.Trimesh:
@@ -50,10 +57,22 @@ def _cylinder(radius: float, length: float, sections: int = 24) -> trimesh.Trime
     return m
 
 
+def _box_collider(lo, hi) -> Primitive:
+    """An axis-aligned box between two corners (object frame)."""
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    return Primitive("box", tuple(((lo + hi) / 2).tolist()), _IDENTITY, tuple(((hi - lo) / 2).tolist()))
+
+
+def _cylinder_collider(radius: float, z0: float, z1: float) -> Primitive:
+    # A cylinder, not a capsule: an upright peg must stand on its flat end as the real one does.
+    return Primitive("cylinder", (0.0, 0.0, float(z0 + z1) / 2), _IDENTITY, (float(radius), float(z1 - z0) / 2))
+
+
 def peg(name: str, radius: float = 0.012, length: float = 0.10, **kw) -> ObjectAsset:
     _positive(name, radius=radius, length=length)
     return ObjectAsset(name, [_cylinder(radius, length)], _axis_keypoints(length), True,
-                       axis=np.array([[0, 0, 0], [0, 0, length]], float), **kw)
+                       axis=np.array([[0, 0, 0], [0, 0, length]], float),
+                       colliders=[_cylinder_collider(radius, 0.0, length)], **kw)
 
 
 def handle(name: str, radius: float = 0.012, length: float = 0.10, grip_size=(0.10, 0.03, 0.03), **kw) -> ObjectAsset:
@@ -61,8 +80,11 @@ def handle(name: str, radius: float = 0.012, length: float = 0.10, grip_size=(0.
     _positive(name, radius=radius, length=length)
     grip = trimesh.creation.box(extents=grip_size)
     grip.apply_translation([0, 0, length + grip_size[2] / 2])
+    gx, gy, gz = grip_size
+    colliders = [_cylinder_collider(radius, 0.0, length),
+                 _box_collider([-gx / 2, -gy / 2, length], [gx / 2, gy / 2, length + gz])]
     return ObjectAsset(name, [_cylinder(radius, length), grip], _axis_keypoints(length + grip_size[2]), True,
-                       axis=np.array([[0, 0, 0], [0, 0, length]], float), **kw)
+                       axis=np.array([[0, 0, 0], [0, 0, length]], float), colliders=colliders, **kw)
 
 
 def base_with_hole(
@@ -71,8 +93,10 @@ def base_with_hole(
 ) -> ObjectAsset:
     """A block with a blind round hole of radius ``peg_radius + clearance`` in the top face.
 
-    The hole wall is ``sectors`` convex prisms, each the part of the block's square footprint that lies
-    in one angular sector and outside that sector's chord of the hole circle; a slab closes the bottom.
+    The visual hole wall is ``sectors`` convex prisms, each the part of the block's square footprint that
+    lies in one angular sector and outside that sector's chord of the hole circle; a slab closes the
+    bottom. It collides as boxes: the slab and four walls around a square opening whose inscribed circle
+    is the hole (see _hole_walls).
     """
     sx, sy, sz = size
     r = peg_radius + clearance
@@ -95,8 +119,21 @@ def base_with_hole(
         xy = np.array(pts)
         verts = np.concatenate([np.c_[xy, np.full(len(xy), floor)], np.c_[xy, np.full(len(xy), sz)]])
         pieces.append(trimesh.convex.convex_hull(verts))
+    colliders = [_box_collider([-sx / 2, -sy / 2, 0.0], [sx / 2, sy / 2, floor]), *_hole_walls(half, r, floor, sz)]
     return ObjectAsset(name, pieces, _box_corners(size), False, params={"hole_radius": r, "hole_top": sz},
-                       axis=np.array([[0, 0, floor], [0, 0, sz]], float), **kw)
+                       axis=np.array([[0, 0, floor], [0, 0, sz]], float), colliders=colliders, **kw)
+
+
+def _hole_walls(half: np.ndarray, r: float, z0: float, z1: float) -> list[Primitive]:
+    """Four boxes around a square opening of half-width ``r`` (the hole radius), from z0 to z1.
+
+    The opening's inscribed circle is the round hole, so a peg that fits the round hole (radius below
+    ``r``) fits the square one with the same clearance across the faces and more towards the corners.
+    Two walls span the full width in x, two fill the gap between them in y; none overlaps another.
+    """
+    hx, hy = half
+    return [_box_collider([-hx, r, z0], [hx, hy, z1]), _box_collider([-hx, -hy, z0], [hx, -r, z1]),
+            _box_collider([r, -r, z0], [hx, r, z1]), _box_collider([-hx, -r, z0], [-r, r, z1])]
 
 
 def _ray_to_box(angle: float, half: np.ndarray) -> np.ndarray:

@@ -25,6 +25,12 @@ from demobot.scene.spec import SceneConfig
 TABLE, OBJECT = 1, 2
 _ROBOT_BITS = (4, 8)
 SURFACE_SAMPLES = 64  # per object, for r_grasp's fingertip-to-surface distance
+_GEOM_TYPE = {"box": mujoco.mjtGeom.mjGEOM_BOX, "capsule": mujoco.mjtGeom.mjGEOM_CAPSULE,
+              "sphere": mujoco.mjtGeom.mjGEOM_SPHERE, "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER}
+
+
+def _geom_size(prim: colliders.Primitive) -> list[float]:
+    return [float(x) for x in prim.size] + [0.0] * (3 - len(prim.size))
 
 
 def _mjcf_compiler(urdf: str) -> str:
@@ -66,10 +72,8 @@ def _robot_spec(urdf: str, names: ChainNames, arm: str, hand: str, bit: int, cfg
         pts = np.concatenate([
             colliders.link_vertices(meshes[g.meshname].file, meshes[g.meshname].scale, g.pos, g.quat) for g in src])
         prim = colliders.fit_box(pts) if body.name == names.palm else colliders.fit_capsule(pts)
-        kind = {"box": mujoco.mjtGeom.mjGEOM_BOX, "capsule": mujoco.mjtGeom.mjGEOM_CAPSULE,
-                "sphere": mujoco.mjtGeom.mjGEOM_SPHERE}[prim.kind]
-        size = list(prim.size) + [0.0] * (3 - len(prim.size))
-        body.add_geom(name=f"{body.name}_collision", type=kind, pos=prim.pos, quat=prim.quat, size=size,
+        body.add_geom(name=f"{body.name}_collision", type=_GEOM_TYPE[prim.kind], pos=prim.pos, quat=prim.quat,
+                      size=_geom_size(prim),
                       contype=bit, conaffinity=affinity, condim=3, friction=[1.0, 0.005, 0.0001],
                       group=3, rgba=[0.9, 0.5, 0.2, 0.4])
     if not cfg.visual:
@@ -78,6 +82,32 @@ def _robot_spec(urdf: str, names: ChainNames, arm: str, hand: str, bit: int, cfg
     if cfg.self_collision:
         _exclude_neighbours(rs)
     return rs
+
+
+def _add_object_geoms(spec: mujoco.MjSpec, body, asset, visual: bool) -> None:
+    """The object's primitive colliders, its exact shape as a visual-only mesh, and that shape's inertia.
+
+    The inertia is set on the body from the exact shape (round hole) rather than left to MuJoCo's
+    per-geom sum, so that it does not change with the collider approximation (square opening).
+    """
+    group = 3 if visual else 0  # without the mesh, the colliders are what a default render shows
+    for k, prim in enumerate(asset.colliders):
+        body.add_geom(name=f"{asset.name}/collider{k}", type=_GEOM_TYPE[prim.kind], pos=prim.pos, quat=prim.quat,
+                      size=_geom_size(prim), contype=OBJECT, conaffinity=TABLE | OBJECT | sum(_ROBOT_BITS),
+                      condim=4, friction=[1.0, 0.01, 0.001], group=group, rgba=[0.2, 0.5, 0.9, 1])
+    shape = asset.visual
+    if visual:
+        mesh = spec.add_mesh(name=f"{asset.name}/visual")
+        mesh.uservert = np.asarray(shape.vertices, dtype=np.float32).ravel().tolist()
+        mesh.userface = np.asarray(shape.faces, dtype=np.int32).ravel().tolist()
+        body.add_geom(name=f"{asset.name}/visual", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh.name,
+                      contype=0, conaffinity=0, group=2, density=0.0, rgba=[0.2, 0.5, 0.9, 1])
+    # The pieces are closed and disjoint, so their concatenation's volume integrals are the shape's.
+    shape.density = asset.density
+    inertia = shape.moment_inertia  # about the centre of mass, object axes
+    body.explicitinertial = True
+    body.mass, body.ipos = float(shape.mass), shape.center_mass.tolist()
+    body.fullinertia = [inertia[i, j] for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))]
 
 
 def _exclude_neighbours(rs: mujoco.MjSpec) -> None:
@@ -137,13 +167,7 @@ def build_scene(cfg: SceneConfig) -> Scene:
         body = world.add_body(name=o.name, pos=pos, quat=_yaw_quat(o.yaw))
         if not o.fixed:
             body.add_freejoint(name=f"{o.name}/free")
-        for k, piece in enumerate(asset.pieces):
-            mesh = spec.add_mesh(name=f"{o.name}/piece{k}")
-            mesh.uservert = np.asarray(piece.vertices, dtype=np.float32).ravel().tolist()
-            mesh.userface = np.asarray(piece.faces, dtype=np.int32).ravel().tolist()
-            body.add_geom(name=f"{o.name}/piece{k}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh.name,
-                          density=asset.density, contype=OBJECT, conaffinity=TABLE | OBJECT | sum(_ROBOT_BITS),
-                          condim=4, friction=[1.0, 0.01, 0.001], rgba=[0.2, 0.5, 0.9, 1])
+        _add_object_geoms(spec, body, asset, cfg.visual)
         for k, kp in enumerate(asset.keypoints):
             body.add_site(name=f"{o.name}/kp{k}", pos=kp.tolist(), size=[0.004, 0, 0], group=4)
 

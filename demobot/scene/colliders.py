@@ -1,12 +1,13 @@
 """Primitive collision shapes fitted to link meshes.
 
 Mesh-mesh contacts are slow and unstable on the GPU (mujoco_warp#505, #699), so every robot link
-collides through one capsule (or, for palms, one box) fitted to its mesh, in the link frame.
+collides through one capsule (or, for palms, one box) fitted to its mesh, in the link frame. The
+task objects use the same Primitive type for their boxes and cylinders (demobot.objects.shapes).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import trimesh
@@ -15,13 +16,14 @@ from scipy.spatial.transform import Rotation
 
 @dataclass(frozen=True)
 class Primitive:
-    kind: str  # "capsule" | "box" | "sphere"
+    kind: str  # "capsule" | "box" | "sphere" | "cylinder"
     pos: tuple[float, float, float]
     quat: tuple[float, float, float, float]  # wxyz, rotates the primitive's z axis onto its long axis
-    size: tuple[float, ...]  # MuJoCo geom size: capsule (radius, half-length), box half extents, sphere (r,)
+    # MuJoCo geom size: capsule and cylinder (radius, half-length), box half extents, sphere (r,)
+    size: tuple[float, ...]
 
 
-@lru_cache(maxsize=None)
+@cache
 def _load(path: str, scale: tuple[float, float, float]) -> np.ndarray:
     mesh = trimesh.load(path, force="mesh")
     return np.asarray(mesh.vertices, dtype=float) * np.asarray(scale)

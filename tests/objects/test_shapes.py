@@ -25,11 +25,49 @@ def test_peg_keypoints_are_three_points_on_its_axis():
 
 
 @pytest.mark.parametrize("bad, msg", [
-    (dict(shape="peg", radius=-1), "radius must be a positive length"),
-    (dict(shape="base_with_hole", peg_radius=0.05), "leaves no wall"),
-    (dict(shape="blob"), "unknown shape 'blob'"),
-    (dict(shape="peg", colour=3), "unexpected keyword"),
+    ({"shape": "peg", "radius": -1}, "radius must be a positive length"),
+    ({"shape": "base_with_hole", "peg_radius": 0.05}, "leaves no wall"),
+    ({"shape": "blob"}, "unknown shape 'blob'"),
+    ({"shape": "peg", "colour": 3}, "unexpected keyword"),
 ])
 def test_bad_object_parameters_name_the_object(bad, msg):
     with pytest.raises(ConfigError, match=msg):
         make_object("thing", **bad)
+
+
+def _inside(prim, pts: np.ndarray) -> np.ndarray:
+    """Points inside an axis-aligned box or z-aligned cylinder collider (the shapes here use no rotation)."""
+    d = np.abs(pts - np.asarray(prim.pos))
+    if prim.kind == "box":
+        return np.all(d < np.asarray(prim.size), axis=1)
+    r, h = prim.size
+    return (np.linalg.norm(d[:, :2], axis=1) < r) & (d[:, 2] < h)
+
+
+def test_base_colliders_are_boxes_around_an_opening_as_wide_as_the_hole():
+    b = make_object("base", "base_with_hole", size=(0.08, 0.08, 0.05), peg_radius=0.012, clearance=0.001,
+                    hole_depth=0.04)
+    r = b.params["hole_radius"]
+    assert {c.kind for c in b.colliders} == {"box"} and len(b.colliders) == 5
+    # a circle of the hole's radius, at every depth of the hole, touches no collider
+    a = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    for z in np.linspace(0.0105, 0.0495, 5):
+        ring = np.c_[0.999 * r * np.cos(a), 0.999 * r * np.sin(a), np.full_like(a, z)]
+        assert not any(_inside(c, ring).any() for c in b.colliders)
+    # the block outside the hole and the floor under it are solid: grid points land in exactly one box
+    g = np.stack(np.meshgrid(*[np.linspace(-0.039, 0.039, 9)] * 2, np.linspace(0.001, 0.049, 7)), -1).reshape(-1, 3)
+    in_hole = (np.abs(g[:, :2]).max(axis=1) < r) & (g[:, 2] > 0.01)
+    hits = np.sum([_inside(c, g) for c in b.colliders], axis=0)
+    assert np.all(hits[~in_hole] == 1) and np.all(hits[in_hole] == 0)
+
+
+@pytest.mark.parametrize("shape", ["peg", "handle"])
+def test_shaft_collider_is_the_visual_cylinder(shape):
+    o = make_object("o", shape, radius=0.01, length=0.1)
+    shaft = o.colliders[0]
+    assert shaft.kind == "cylinder" and np.allclose(shaft.size, [0.01, 0.05]) and np.allclose(shaft.pos, [0, 0, 0.05])
+    lo = np.min([np.asarray(c.pos) - np.r_[c.size[0], c.size[0], c.size[1]] if c.kind == "cylinder"
+                 else np.asarray(c.pos) - c.size for c in o.colliders], axis=0)
+    hi = np.max([np.asarray(c.pos) + np.r_[c.size[0], c.size[0], c.size[1]] if c.kind == "cylinder"
+                 else np.asarray(c.pos) + c.size for c in o.colliders], axis=0)
+    assert np.allclose(np.c_[lo, hi].T, o.visual.bounds, atol=1e-9)

@@ -26,6 +26,22 @@ def test_robot_links_collide_through_primitives_only(sync_scene):
     assert {int(m.geom_type[g]) for g in colliding} <= primitives
 
 
+def test_objects_collide_through_primitives_and_keep_their_exact_shape(sync_scene):
+    from demobot.objects import make_object
+
+    m = sync_scene.model
+    primitives = {int(mujoco.mjtGeom.mjGEOM_BOX), int(mujoco.mjtGeom.mjGEOM_CYLINDER)}
+    for o, placement in zip(sync_scene.info.objects, sync_scene.config.objects):
+        geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == o.body]
+        colliding = [g for g in geoms if m.geom_contype[g] or m.geom_conaffinity[g]]
+        visual = [g for g in geoms if g not in colliding]
+        assert colliding and {int(m.geom_type[g]) for g in colliding} <= primitives, o.name
+        assert [int(m.geom_type[g]) for g in visual] == [int(mujoco.mjtGeom.mjGEOM_MESH)] and m.geom_group[visual[0]] == 2
+        # mass from the exact shape (round hole), not from the colliders (square opening)
+        asset = make_object(placement.name, placement.shape, **placement.params)
+        assert np.isclose(m.body_mass[o.body], asset.density * sum(p.volume for p in asset.pieces), rtol=1e-6)
+
+
 def test_home_pose_is_contact_free_and_objects_rest_on_the_table(sync_scene):
     m, d = sync_scene.model, mujoco.MjData(sync_scene.model)
     mujoco.mj_resetDataKeyframe(m, d, 0)
