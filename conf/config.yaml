@@ -16,7 +16,7 @@ defaults:
   - _self_
   - ablation: none   # after _self_: an ablation file's overrides win over the values below
 
-stage: scene          # which stage runs (demobot/stages/__init__.py: STAGES)
+stage: all            # the main job: demo -> process -> train -> eval (demobot/stages/__init__.py: STAGES)
 seed: 0
 device: auto          # auto = cuda if available, else cpu
 
@@ -62,6 +62,7 @@ ppo:                  # report table 4 (demobot/rl/ppo.py: PPOConfig)
   num_steps_per_env: 24
   num_learning_epochs: 4
   num_mini_batches: 32
+  min_mini_batch_size: 256  # fewer minibatches when a batch is small (a few CPU worlds); never binds at 4096 worlds
   learning_rate: 5.0e-4
   schedule: adaptive
   desired_kl: 0.008

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-TINY = ["scene_check.num_worlds=2", "scene_check.steps=3", "sim=mujoco"]
+TINY = ["stage=scene", "scene_check.num_worlds=2", "scene_check.steps=3", "sim=mujoco"]
 
 
 def demobot(*args, tmp: Path, check=True):
@@ -19,7 +19,7 @@ def demobot(*args, tmp: Path, check=True):
 
 
 @pytest.mark.parametrize("task", ["sync", "single_one_step"])
-def test_main_job_runs_the_scene_stage(task, tmp_path):
+def test_scene_stage_runs_every_rl_plugin_together(task, tmp_path):
     demobot(f"+task={task}", "ablation=no_reset", *TINY, tmp=tmp_path)
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["task"] == task and summary["reset"] == "initial" and summary["sim"] == "mujoco"

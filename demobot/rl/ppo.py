@@ -44,6 +44,9 @@ class PPOConfig:
     num_steps_per_env: int = 24
     num_learning_epochs: int = 4
     num_mini_batches: int = 32
+    # a floor on the minibatch size: with a few CPU worlds, 32 minibatches of 6 samples are noise (and slow);
+    # at the report's scale (thousands of worlds) it never binds
+    min_mini_batch_size: int = 256
     learning_rate: float = 5e-4
     schedule: str = "adaptive"  # "adaptive" (KL-driven) or "fixed"
     desired_kl: float = 0.008
@@ -160,7 +163,7 @@ class PPO:
             data["value_target"] = self.value_normalizer(raw_returns)
         flat = data.select(*_TRAIN_KEYS).reshape(-1)
         n = flat.numel()
-        num_mini_batches = max(1, min(cfg.num_mini_batches, n))
+        num_mini_batches = max(1, min(cfg.num_mini_batches, n // max(1, cfg.min_mini_batch_size)))
 
         sums: dict[str, torch.Tensor] = {}
         steps = 0
