@@ -10,7 +10,7 @@ defaults:
   - object_estimator: icp
   - pose_refiner: peg_hole
   - retargeter: fingertip_ik
-  - arm_ik: dls
+  - arm_ik: dls_collision   # a collision-free, continuous prior the arms can follow (conf/arm_ik/README.md)
   - segmenter: keyframe
   - logger: csv
   - _self_

@@ -40,7 +40,7 @@ BUILTIN_MODULES = (
     "demobot.segment.keyframe",
     "demobot.objects.refine_none", "demobot.objects.refine_peg_hole", "demobot.objects.icp", "demobot.objects.foundationpose_import",
     "demobot.hands.synthetic", "demobot.hands.mediapipe_hands", "demobot.hands.wilor_import",
-    "demobot.retarget.arm_dls", "demobot.retarget.hand_ik",
+    "demobot.retarget.arm_dls", "demobot.retarget.arm_collision", "demobot.retarget.hand_ik",
 )
 ENTRY_POINT_GROUP = "demobot.plugins"
 _loaded: set[str] = set()

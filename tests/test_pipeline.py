@@ -53,6 +53,29 @@ def test_report_measures_every_stage_against_ground_truth(processed):
     assert set(rep["time_s"]) >= {"alignment", "object_estimation", "retargeting", "arm_ik", "total"}
 
 
+def test_report_measures_the_arm_motion_in_the_scene(processed):
+    rep = processed[1]["process"]["report"]
+    for r in rep["robots"].values():
+        assert 0 <= r["arm_collision_frames"] <= rep["num_frames"] and r["max_penetration_mm"] >= 0
+        assert r["max_joint_step_rad"] >= 0 and r["q0_distance_from_home_rad"] >= 0
+        assert r["ik_pos_err_mm_max"] >= r["ik_pos_err_mm_reachable"]
+
+
+def test_collision_aware_ik_starts_nearer_home_steps_less_and_keeps_the_arms_clear(processed):
+    tmp, summary, args = processed
+    args = [a.replace("stage=all", "stage=process").replace(f"{tmp}/processed", f"{tmp}/processed_collision")
+            .replace(f"{tmp}/run", f"{tmp}/run_collision") for a in args] + ["arm_ik=dls_collision"]
+    p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr[-2000:]
+    new = json.loads((tmp / "run_collision" / "summary.json").read_text())["report"]["robots"]
+    old = summary["process"]["report"]["robots"]
+    for name, r in new.items():
+        assert r["max_penetration_mm"] < 5 and r["max_joint_step_rad"] <= 0.3 + 1e-6
+        assert r["q0_distance_from_home_rad"] <= old[name]["q0_distance_from_home_rad"] + 1e-3
+        assert r["ik_pos_err_mm_reachable"] < 1.0
+        assert r["ik_unreachable_frames"] <= old[name]["ik_unreachable_frames"]
+
+
 def test_rerun_reuses_the_cached_artifact_and_wrong_task_is_refused(processed):
     tmp, summary, args = processed
     p = subprocess.run([a.replace("stage=all", "stage=process") for a in args], cwd=ROOT, capture_output=True, text=True)

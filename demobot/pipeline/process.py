@@ -21,6 +21,7 @@ from demobot.objects import make_object
 from demobot.objects.refine_peg_hole import axis_error
 from demobot.objects.track import ObjectTrack
 from demobot.retarget.arm_dls import IKRobot
+from demobot.retarget.collision import collision_report
 
 
 @dataclass
@@ -54,6 +55,32 @@ def _pose_errors(est, gt, pts, symmetric: bool) -> dict:
         rot = np.array([Rotation.from_matrix(a[:3, :3].T @ b[:3, :3]).magnitude() for a, b in zip(est, gt)])
     return {"pos_mm": float(pos.mean() * 1e3), "rot_deg": float(np.degrees(rot).mean()),
             "add_s_mm": float(_add_s(est, gt, pts).mean() * 1e3)}
+
+
+def _solve_arms(arm_ik, scene, robots, base_poses, q) -> list:
+    """Every robot's arm motion: jointly through ``solve_scene`` where the plug-in has it, else one by one."""
+    q_init = [scene.info.robot(r.name).home[:scene.info.robot(r.name).n_arm] for r in robots]
+    if callable(getattr(arm_ik, "solve_scene", None)):
+        return arm_ik.solve_scene(scene, robots, base_poses, q, q_init=q_init)
+    return [arm_ik.solve(r, P, q_init=q0) for r, P, q0 in zip(robots, base_poses, q_init)]
+
+
+def _arm_report(am, home) -> dict:
+    """IK residuals, and what makes the motion trackable: its start relative to home, its largest step.
+
+    Frames whose pose the solver gave up for clearance or for its per-frame step limit (``tradeoff``)
+    are not counted as unreachable: ``ik_pos_err_mm_max`` says what keeping the arms clear cost.
+    """
+    tradeoff = am.tradeoff if am.tradeoff is not None else np.zeros(len(am.q), bool)
+    ok = am.reachable
+    return {
+        "ik_pos_err_mm_reachable": float(am.pos_err[ok].mean() * 1e3) if ok.any() else None,
+        "ik_rot_err_deg_reachable": float(np.degrees(am.rot_err[ok]).mean()) if ok.any() else None,
+        "ik_unreachable_frames": int((~ok & ~tradeoff).sum()),
+        "ik_tradeoff_frames": int(tradeoff.sum()),
+        "ik_pos_err_mm_max": round(float(am.pos_err.max() * 1e3), 2),
+        "max_joint_step_rad": round(float(np.abs(np.diff(am.q, axis=0)).max()), 3) if len(am.q) > 1 else 0.0,
+        "q0_distance_from_home_rad": round(float(np.linalg.norm(am.q[0] - home)), 3)}
 
 
 def process_demo(demo, task, scene, plugins: dict, cfg_align: dict, cfg_mano: dict, progress: bool = True):
@@ -124,30 +151,35 @@ def process_demo(demo, task, scene, plugins: dict, cfg_align: dict, cfg_mano: di
             report.setdefault("peg_hole_axis", {})[name] = {"angle_deg": float(np.degrees(ang).mean()),
                                                             "offset_mm": float(off.mean() * 1e3)}
 
-    # retarget and IK per robot, then one full-body trajectory in actuator order
+    # retarget every robot, then the arm IK for all of them at once where the plug-in can (it keeps the
+    # arms clear of the table and of each other), then one full-body trajectory in actuator order
     m, d = scene.model, mujoco.MjData(scene.model)
     mujoco.mj_resetDataKeyframe(m, d, 0)
     mujoco.mj_kinematics(m, d)
     q = np.tile(scene.info.home_qpos[scene.info.actuator_qpos_adr], (demo.num_frames, 1))
-    reachable = np.ones(demo.num_frames, bool)
+    hands, ik_robots = [], []
     for r in scene.info.robots:
-        side = r.hand.replace("allegro_", "")
         with timer.stage("retargeting"):
-            hm = plugins["retargeter"].retarget(joints[side], r.hand)
+            hm = plugins["retargeter"].retarget(joints[r.hand.replace("allegro_", "")], r.hand)
+        names = {n: k for k, n in enumerate(hm.joint_names)}
+        for k in range(r.n_arm, len(r.joint_names)):  # scene names are "<robot>/<urdf joint>"
+            q[:, int(r.actuator_ids[k])] = hm.q[:, names[r.joint_names[k].split("/", 1)[1]]]
         T_base = np.eye(4)
         T_base[:3, :3] = Rotation.from_quat(d.xquat[r.base_body][[1, 2, 3, 0]]).as_matrix()
         T_base[:3, 3] = d.xpos[r.base_body]
-        with timer.stage("arm_ik"):
-            am = plugins["arm_ik"].solve(IKRobot(r.arm, r.hand, T_base), hm.base, q_init=r.home[:r.n_arm])
-        names = {n: k for k, n in enumerate(hm.joint_names)}
-        for k, jn in enumerate(r.joint_names):  # scene names are "<robot>/<urdf joint>"
-            q[:, int(r.actuator_ids[k])] = am.q[:, k] if k < r.n_arm else hm.q[:, names[jn.split("/", 1)[1]]]
+        hands.append(hm)
+        ik_robots.append(IKRobot(r.arm, r.hand, T_base, name=r.name))
+    with timer.stage("arm_ik"):
+        motions = _solve_arms(plugins["arm_ik"], scene, ik_robots, [hm.base for hm in hands], q)
+    reachable = np.ones(demo.num_frames, bool)
+    for r, am in zip(scene.info.robots, motions):
+        q[:, r.actuator_ids[:r.n_arm]] = am.q
         reachable &= am.reachable
+    collisions = collision_report(scene, q)
+    for r, hm, am in zip(scene.info.robots, hands, motions):
         report.setdefault("robots", {})[r.name] = {
             "retarget_tip_err_mm": (hm.tip_err.mean(0) * 1e3).round(2).tolist(), "scale": hm.scale,
-            "ik_pos_err_mm_reachable": float(am.pos_err[am.reachable].mean() * 1e3) if am.reachable.any() else None,
-            "ik_rot_err_deg_reachable": float(np.degrees(am.rot_err[am.reachable]).mean()) if am.reachable.any() else None,
-            "ik_unreachable_frames": int((~am.reachable).sum())}
+            **_arm_report(am, r.home[:r.n_arm]), **collisions[r.name]}
     with timer.stage("segmentation"):
         segments = plugins["segmenter"].segment(q, {n: t.poses for n, t in refined.items()},
                                                 [(k.frame, k.label) for k in demo.keyframes])

@@ -20,6 +20,7 @@ class IKRobot:
     arm: str
     hand: str
     T_world_base: np.ndarray  # [4,4] pose of the arm's base link in the world
+    name: str | None = None  # the robot's name in the scene (scene.info.robot), for scene-aware solvers
 
 
 @dataclass
@@ -28,6 +29,27 @@ class ArmMotion:
     pos_err: np.ndarray  # [T] m
     rot_err: np.ndarray  # [T] rad
     reachable: np.ndarray  # [T] bool: converged within the tolerances
+    # [T] bool: the pose alone is reachable, but the solver gave it up to keep the arms clear of the
+    # table and of each other, or to keep within its per-frame joint step (None: a solver without either)
+    tradeoff: np.ndarray | None = None
+
+
+def arm_model(robot: IKRobot):
+    """(pinocchio, arm model with the hand joints locked, palm frame id, home posture): the hand's joints
+    do not move its palm, so the arm chain alone is the IK's model."""
+    import pinocchio as pin
+
+    from demobot.robots.urdf import compose_chain, home_posture
+
+    urdf, names = compose_chain(robot.arm, robot.hand)
+    full = pin.buildModelFromXML(urdf)
+    lock = [full.getJointId(j) for j in names.hand_joints]
+    model = pin.buildReducedModel(full, lock, pin.neutral(full))
+    home = np.array(home_posture(robot.arm, robot.hand)[:len(names.arm_joints)])
+    q_home = np.zeros(model.nq)
+    for k, j in enumerate(names.arm_joints):
+        q_home[model.idx_qs[model.getJointId(j)]] = home[k]
+    return pin, model, model.getFrameId(names.palm), q_home
 
 
 @ARM_IK.register("dls")
@@ -39,19 +61,7 @@ class DampedLeastSquaresIK:
         self.max_step, self.restarts = max_step, restarts
 
     def _model(self, robot: IKRobot):
-        import pinocchio as pin
-
-        from demobot.robots.urdf import compose_chain, home_posture
-
-        urdf, names = compose_chain(robot.arm, robot.hand)
-        full = pin.buildModelFromXML(urdf)
-        lock = [full.getJointId(j) for j in names.hand_joints]
-        model = pin.buildReducedModel(full, lock, pin.neutral(full))
-        home = np.array(home_posture(robot.arm, robot.hand)[:len(names.arm_joints)])
-        q_home = np.zeros(model.nq)
-        for k, j in enumerate(names.arm_joints):
-            q_home[model.idx_qs[model.getJointId(j)]] = home[k]
-        return pin, model, model.getFrameId(names.palm), q_home
+        return arm_model(robot)
 
     def _solve_one(self, pin, model, data, fid, target, q, q_home):
         lo, hi = model.lowerPositionLimit, model.upperPositionLimit

@@ -4,6 +4,9 @@ retargeter: ``retarget(joints3d, hand) -> HandMotion``: from MANO joints [T,21,3
 hand joint angles [T,nh] and the floating base pose [T,4,4].
 arm_ik: ``solve(robot, base_poses, q_init) -> ArmMotion``: arm joint angles [T,na] that put the hand
 base at the given poses, with per-frame position/orientation residuals and a reachable mask.
+Optionally ``solve_scene(scene, robots, base_poses, q, q_init) -> [ArmMotion]``: every robot at once,
+given the MuJoCo scene and the full-body trajectory with the hands' joints filled in (so that it can keep
+the arms clear of the table and of each other); the pipeline prefers it where a plug-in has it.
 """
 from demobot.registry import Registry
 
