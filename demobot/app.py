@@ -3,18 +3,22 @@ from __future__ import annotations
 
 import logging
 import sys
+import traceback
 from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
 
 from demobot import plugin_loader
 from demobot.errors import DemoBotError
+from demobot.utils.io import write_atomic
 
 log = logging.getLogger("demobot")
 # conf/ sits beside the package (design card layout); an absolute path keeps Hydra from reading it as a module.
 CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
+FAILED = "FAILED"  # a sweep job that raised leaves this file (the error) in its folder; demobot.report lists it
 
 
 def run(cfg: DictConfig, run_dir: Path) -> dict:
@@ -30,11 +34,37 @@ def run(cfg: DictConfig, run_dir: Path) -> dict:
 
 @hydra.main(version_base="1.3", config_path=CONF_DIR, config_name="config")
 def main(cfg: DictConfig):
+    hydra_cfg = HydraConfig.get()
+    run_dir = Path(hydra_cfg.runtime.output_dir)
+    if hydra_cfg.mode == RunMode.MULTIRUN:
+        return _sweep_job(cfg, run_dir)
     try:
-        run_dir = Path(HydraConfig.get().runtime.output_dir)
-        result = run(cfg, run_dir)
-        print(OmegaConf.to_yaml(OmegaConf.create({k: v for k, v in result.items() if k != "final"})))
-        return result.get("physics_steps_per_s")
+        return _run_and_print(cfg, run_dir)
     except DemoBotError as e:
         print(f"demobot: error: {e}", file=sys.stderr)
         sys.exit(2)
+
+
+def _run_and_print(cfg: DictConfig, run_dir: Path):
+    result = run(cfg, run_dir)
+    print(OmegaConf.to_yaml(OmegaConf.create({k: v for k, v in result.items() if k != "final"})))
+    return result.get("physics_steps_per_s")
+
+
+def _sweep_job(cfg: DictConfig, run_dir: Path):
+    """One job of a ``-m`` sweep: a failure is written to ``<job>/FAILED`` and the sweep goes on.
+
+    sys.exit in a job ends the whole sweep (the basic launcher stops; joblib's loky tears down the other
+    workers mid-run), and an exception is re-raised by Hydra after the batch, a traceback and exit status 1
+    for one bad job of many. So the job returns normally; the report shows what failed and why.
+    """
+    (run_dir / FAILED).unlink(missing_ok=True)  # a rerun into the same folder starts clean
+    try:
+        return _run_and_print(cfg, run_dir)
+    except Exception as e:  # noqa: BLE001 -- any failure of one job must leave the other jobs running
+        first = " ".join(f"{type(e).__name__}: {e}".split())  # one line: the report shows it as the reason
+        detail = "" if isinstance(e, DemoBotError) else "\n\n" + traceback.format_exc()
+        write_atomic(run_dir / FAILED, f"stage={cfg.get('stage')}: {first}\n{detail}")
+        print(f"demobot: job failed ({run_dir / FAILED}): {first}", file=sys.stderr)
+        log.error("job failed: %s", first)
+        return None

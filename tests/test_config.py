@@ -1,4 +1,5 @@
-"""Every task x ablation composes; ablations switch exactly what they name."""
+"""Every task x ablation composes (and lands where the sweep report looks); ablations switch exactly what they
+name; the sweep launchers of conf/hydra/launcher compose."""
 import subprocess
 import sys
 from pathlib import Path
@@ -11,9 +12,9 @@ TASKS = sorted(p.stem for p in (ROOT / "conf" / "task").glob("*.yaml"))
 ABLATIONS = sorted(p.stem for p in (ROOT / "conf" / "ablation").glob("*.yaml"))
 
 
-def cfg(*overrides):
+def cfg(*overrides, hydra=False):
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        return compose("config", overrides=list(overrides))
+        return compose("config", overrides=list(overrides), return_hydra_config=hydra)
 
 
 def test_the_report_tasks_and_ablations_exist():
@@ -24,11 +25,22 @@ def test_the_report_tasks_and_ablations_exist():
 @pytest.mark.parametrize("task", TASKS)
 @pytest.mark.parametrize("ablation", ABLATIONS)
 def test_every_task_ablation_pair_composes(task, ablation, builtin):
+    from hydra.core.hydra_config import HydraConfig
+
     from demobot.tasks.registry import TASK
 
-    c = cfg(f"+task={task}", f"ablation={ablation}")
+    c = cfg(f"+task={task}", f"ablation={ablation}", "seed=7", hydra=True)
     spec = TASK.build(dict(c.task))
     assert spec.robots and spec.objects and spec.segments
+    hydra_cfg = HydraConfig.instance()
+    before, hydra_cfg.cfg = hydra_cfg.cfg, None
+    try:
+        hydra_cfg.set_config(c)  # resolves ${hydra:runtime.choices.ablation}, as inside the app
+        # a sweep job's folder, as demobot.report reads it: <sweep>/<task>/<ablation>/seed<N>
+        assert c.hydra.sweep.subdir == f"{spec.task_name}/{ablation}/seed7"
+        assert c.hydra.run.dir.startswith(f"outputs/{spec.task_name}/{ablation}/seed7/")
+    finally:
+        hydra_cfg.cfg = before  # later tests run outside a Hydra app
 
 
 def test_ablations_switch_what_they_name():
@@ -69,3 +81,17 @@ def test_registry_lists_every_kind():
                  "reset", "reward_term", "curriculum", "actuator", "task"):
         assert f"\n{kind}  (" in "\n" + out, kind
     assert "lift_progress" in out and "plugins.lift_progress.LiftProgress" in out
+
+
+def test_sweep_launchers_compose():
+    from hydra.utils import instantiate
+
+    assert cfg("hydra/launcher=joblib", hydra=True).hydra.launcher.n_jobs == -1  # joblib's own: one job per core
+    local = cfg("hydra/launcher=local", hydra=True).hydra.launcher
+    assert local._target_.endswith("JoblibLauncher") and local.n_jobs == 2
+    slurm = cfg("hydra/launcher=slurm", "hydra.launcher.partition=gpu", hydra=True).hydra.launcher
+    assert slurm._target_.endswith("SlurmLauncher") and slurm.partition == "gpu" and slurm.gpus_per_node == 1
+    assert slurm.setup == ["export MUJOCO_GL=egl"] and slurm.max_num_timeout == 0
+    launcher = instantiate(slurm)  # submitting needs a cluster; building the launcher does not
+    assert launcher.params["timeout_min"] == 720
+    assert cfg("hydra/launcher=submitit_local", hydra=True).hydra.launcher._target_.endswith("LocalLauncher")

@@ -1,8 +1,10 @@
 """Stage ``demo``: the task's synthetic demonstration, written once and reused while its script is unchanged."""
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import json
+from contextlib import contextmanager
 from pathlib import Path
 
 from demobot.components import as_dict, build_task
@@ -18,6 +20,25 @@ def _script_hash(task, demo_cfg: dict) -> str:
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
+@contextmanager
+def folder_lock(folder):
+    """Hold an exclusive lock on ``<folder>.lock`` while a cached folder is checked and (re)built.
+
+    The jobs of a sweep share one demo and one processed artifact per task; started together, each would
+    see no cache, build it, and replace the folder while another reads it. With the lock the first builds
+    and the others wait, then find the cache. flock is released when the process dies, so a killed job
+    leaves no stale lock (the empty .lock file stays; it is harmless).
+    """
+    lock = Path(f"{Path(folder)}.lock")
+    lock.parent.mkdir(parents=True, exist_ok=True)
+    with lock.open("a") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(f, fcntl.LOCK_UN)
+
+
 def run_demo(cfg, run_dir: Path) -> dict:
     task = build_task(cfg)
     if not task.demo:
@@ -25,15 +46,16 @@ def run_demo(cfg, run_dir: Path) -> dict:
     out = Path(cfg.demo.dir)
     demo_cfg = {**task.demo, **as_dict(cfg.demo.get("script_overrides") or {})}
     h = _script_hash(task, demo_cfg)
-    cached = False
-    if out.exists() and not cfg.demo.overwrite:
-        try:
-            cached = open_demo(out).meta.get("script_hash") == h
-        except DemoError:
-            cached = False
-    if not cached:
-        generate_demo(task, out, demo_cfg, progress=True, extra={"script_hash": h})
-    demo = open_demo(out)
+    with folder_lock(out):  # the cache check must see what a concurrent job is writing: inside the lock
+        cached = False
+        if out.exists() and not cfg.demo.overwrite:
+            try:
+                cached = open_demo(out).meta.get("script_hash") == h
+            except DemoError:
+                cached = False
+        if not cached:
+            generate_demo(task, out, demo_cfg, progress=True, extra={"script_hash": h})
+        demo = open_demo(out)
     summary = {"stage": "demo", "task": task.task_name, "demo_dir": str(out.resolve()), "cached": cached,
                "num_frames": demo.num_frames, "fps": demo.fps,
                "keyframes": [[k.frame, k.label] for k in demo.keyframes], "source": demo.source}

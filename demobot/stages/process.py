@@ -17,6 +17,7 @@ from demobot.pipeline.report import write_report
 from demobot.retarget.registry import ARM_IK, RETARGETER
 from demobot.scene.builder import build_scene
 from demobot.segment.registry import SEGMENTER
+from demobot.stages.demo import folder_lock
 from demobot.utils.io import write_json
 
 KINDS = {"hand_estimator": HAND_ESTIMATOR, "object_estimator": OBJECT_ESTIMATOR, "pose_refiner": POSE_REFINER,
@@ -50,17 +51,18 @@ def run_process(cfg, run_dir: Path) -> dict:
     key = hashlib.sha256(json.dumps({k: v for k, v in provenance.items() if k != "demo"}, sort_keys=True,
                                     default=str).encode()).hexdigest()[:12]
     out = Path(cfg.process.out_dir) / key
-    cached = (out / "processed.json").exists() and not cfg.process.overwrite
-    if not cached:
-        plugins = {k: reg.build(configs[k]) for k, reg in KINDS.items()}
-        scene = build_scene(task.scene_config(visual=False))
-        meta, arrays, report = process_demo(demo, task, scene, plugins, settings["alignment"], settings["mano"])
-        meta["provenance"] = provenance
-        meta["report"] = report
-        write_processed(out, meta, arrays)
-        write_report(out, report, demo, arrays, task,
-                     joints={k[len('hand_joints_'):]: v for k, v in arrays.items() if k.startswith('hand_joints_')})
-    meta, arrays = load_processed(out, task=task.task_name)
+    with folder_lock(out):  # jobs of a sweep started together: one processes, the others wait and reuse it
+        cached = (out / "processed.json").exists() and not cfg.process.overwrite
+        if not cached:
+            plugins = {k: reg.build(configs[k]) for k, reg in KINDS.items()}
+            scene = build_scene(task.scene_config(visual=False))
+            meta, arrays, report = process_demo(demo, task, scene, plugins, settings["alignment"], settings["mano"])
+            meta["provenance"] = provenance
+            meta["report"] = report
+            write_processed(out, meta, arrays)
+            write_report(out, report, demo, arrays, task,
+                         joints={k[len('hand_joints_'):]: v for k, v in arrays.items() if k.startswith('hand_joints_')})
+        meta, arrays = load_processed(out, task=task.task_name)
     summary = {"stage": "process", "task": task.task_name, "artifact": str(out.resolve()), "cached": cached,
                "num_frames": int(len(arrays["q"])), "segments": [s["label"] for s in meta["segments"]],
                "reachable_frames": float(np.mean(arrays["reachable"])), "report": meta["report"]}
