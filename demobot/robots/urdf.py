@@ -167,7 +167,7 @@ def compose_chain(arm: str, hand: str, prefix: str = "") -> tuple[str, ChainName
     _prefix(arm_root, prefix)
     _prefix(hand_root, prefix)
     children = {j.find("child").get("link") for j in arm_root.iter("joint")}
-    names.base_link = next(l.get("name") for l in arm_root.iter("link") if l.get("name") not in children)
+    names.base_link = next(k.get("name") for k in arm_root.iter("link") if k.get("name") not in children)
     names.flange, names.palm = prefix + a.flange, prefix + h.root
     names.fingertips = [prefix + t for t in h.fingertips]
 
