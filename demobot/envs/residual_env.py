@@ -63,6 +63,8 @@ class ResidualEnv(EnvBase):
         self.ep_len = torch.zeros(self.n, dtype=torch.long, **z)
         self.success = torch.zeros(self.n, dtype=torch.bool, **z)
         self.stats = EpisodeStats(list(comps.rewards.terms), dev)
+        # s0: the robots stand at the prior's first frame, so a_demo starts where they are
+        comps.reset.set_robot_start(self.reader.qpos_adr, self.prior.q[0])
         self.obs_layout = self._layout(S)
         self.obs_dim = sum(k for _, k in self.obs_layout)
         self._make_specs()
@@ -146,20 +148,11 @@ class ResidualEnv(EnvBase):
 
     def reset_worlds(self, mask: torch.Tensor) -> None:
         """Reset the masked worlds through the reset plug-in: failures may restart from a stored state."""
-        reset = self.c.reset
-        failed = mask & ~self.success
         start = torch.zeros(self.n, dtype=torch.long, device=self.device)
-        ids_f, ids_s = failed.nonzero().squeeze(1), (mask & self.success).nonzero().squeeze(1)
-        if ids_f.numel():
-            start[ids_f] = reset.reset(self.sim, ids_f, failed_segment=self.seg[ids_f]).to(self.device)
-        if ids_s.numel():
-            start[ids_s] = reset.reset(self.sim, ids_s, failed_segment=None).to(self.device)
-        fresh = (mask & (start == 0)).nonzero().squeeze(1)
-        if fresh.numel():  # s0: the robots stand at the prior's first frame, so a_demo starts where they are
-            qpos = self.sim.get("qpos")[fresh].clone()
-            qpos[:, self.reader.qpos_adr] = self.prior.q[0].to(qpos.dtype)
-            self.sim.set("qpos", qpos, fresh)
-            self.sim.forward()
+        ids = mask.nonzero().squeeze(1)
+        if ids.numel():  # one call: a success (failed segment -1) has no predecessor to restart from
+            failed = torch.where(self.success[ids], -1, self.seg[ids])
+            start[ids] = self.c.reset.reset(self.sim, ids, failed_segment=failed).to(self.device)
         self.c.actuator.resample(mask)
         self.seg = torch.where(mask, start, self.seg)
         self.start_seg = torch.where(mask, start, self.start_seg)

@@ -18,18 +18,25 @@ class ResetStrategy:
         self.device = torch.device(device)
         self.generator = generator
         self.pos_noise, self.rot_noise = float(pos_noise), float(rot_noise)
+        self.robot_start = None  # (qpos addresses, joint angles) of s0's robots, if not the home keyframe
+
+    def set_robot_start(self, qpos_adr: torch.Tensor, q: torch.Tensor) -> None:
+        """s0's robot joints (the environment puts them at the motion prior's first frame)."""
+        self.robot_start = (qpos_adr, q)
 
     def _uniform(self, *shape) -> torch.Tensor:
         return (2 * torch.rand(*shape, generator=self.generator) - 1).to(self.device)
 
     def reset_to_initial(self, sim: BatchedSim, world_ids: torch.Tensor) -> None:
-        """s0 with each free object moved by U(+-pos_noise) m in x, y and turned U(+-rot_noise) rad about z."""
+        """s0 with each free object moved by U(+-pos_noise) m in x, y and turned U(+-rot_noise) rad about z.
+
+        One forward at the end: every edit of the state is made first."""
         ids = sim._ids(world_ids)
         if ids.numel() == 0:
             return
         mask = torch.zeros(sim.num_worlds, dtype=torch.bool, device=sim.device)
         mask[ids] = True
-        sim.reset(mask)
+        sim.reset(mask, forward=False)
         qpos = sim.get("qpos")[ids].clone()
         k = ids.numel()
         for obj in sim.info.objects:
@@ -39,6 +46,9 @@ class ResetStrategy:
             qpos[:, a:a + 2] += self.pos_noise * self._uniform(k, 2).to(qpos.dtype)
             yaw = self.rot_noise * self._uniform(k).to(qpos.dtype)
             qpos[:, a + 3:a + 7] = quat_mul(yaw_quat(yaw), qpos[:, a + 3:a + 7])
+        if self.robot_start is not None:
+            adr, q = self.robot_start
+            qpos[:, adr.to(qpos.device)] = q.to(qpos)
         sim.set("qpos", qpos, ids)
         sim.forward()
 

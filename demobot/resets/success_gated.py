@@ -55,8 +55,7 @@ class SuccessGatedReset(ResetStrategy):
             return start
         failed = torch.as_tensor(failed_segment, device=self.device).long()
         prev = failed - 1
-        have = torch.tensor([int(p) >= 0 and int(self.count[int(p)]) > 0 for p in prev.tolist()],
-                            dtype=torch.bool, device=self.device)
+        have = (prev >= 0) & (self.count.to(self.device)[prev.clamp(min=0)] > 0)
         u = torch.rand(ids.numel(), generator=self.generator).to(self.device)
         from_buffer = have & (u >= self.p_init)
         self.reset_to_initial(sim, ids[~from_buffer.to(ids.device)])

@@ -115,8 +115,11 @@ class BatchedSim(ABC):
         return ids.long()
 
     @abstractmethod
-    def reset(self, mask: torch.Tensor) -> None:
-        """Worlds where ``mask`` [N] is true go to the home keyframe at rest with zero ctrl."""
+    def reset(self, mask: torch.Tensor, forward: bool = True) -> None:
+        """Worlds where ``mask`` [N] is true go to the home keyframe at rest with zero ctrl.
+
+        ``forward=False`` skips recomputing their kinematics, for a caller that edits the state further and
+        calls :meth:`forward` once (on the GPU a forward of every world costs about one physics step)."""
 
     def snapshot(self, world_ids=None) -> SimState:
         ids = self._ids(world_ids)

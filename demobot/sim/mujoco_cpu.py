@@ -114,13 +114,14 @@ class MujocoCPUSim(BatchedSim):
 
         self._map(run)
 
-    def reset(self, mask: torch.Tensor) -> None:
+    def reset(self, mask: torch.Tensor, forward: bool = True) -> None:
         home = self.info.home_qpos
         for i in self._ids(mask).tolist():
             d = self.datas[i]
             mujoco.mj_resetData(self.model, d)
             d.qpos[:] = home
-            mujoco.mj_forward(self.model, d)
+            if forward:
+                mujoco.mj_forward(self.model, d)
 
     def close(self) -> None:
         if self._pool is not None:

@@ -123,8 +123,9 @@ class MujocoWarpSim(BatchedSim):
     def forward(self) -> None:
         self._run("forward", lambda: self.mjw.forward(self.m, self.d))
 
-    def reset(self, mask: torch.Tensor) -> None:
+    def reset(self, mask: torch.Tensor, forward: bool = True) -> None:
         mask = torch.as_tensor(mask, device=self.device, dtype=torch.bool)
         self._key.copy_(torch.where(mask, 0, -1).to(torch.int32))  # keyframe 0 is "home"
         self._run("reset", lambda: self.mjw.reset_data_keyframe(self.m, self.d, self._key_wp))
-        self.forward()
+        if forward:
+            self.forward()
