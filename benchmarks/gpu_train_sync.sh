@@ -3,14 +3,15 @@
 # Runs ON the GPU machine from the project root, after shared/device/README.md's two staging runs.
 # Carried in: .bench/train_sync_scene.pkl (Scene.save of the sync scene), .bench/processed_sync/ (the processed
 # 15-s synthetic demo), .whl/s3 (tqdm). Each phase fits one 10-minute command; phase 2 resumes phase 1.
-#   PHASE=1: install tqdm, eval of the prior replay (ablation=prior_only), then train for TRAIN_S seconds
-#   PHASE=2: train for TRAIN_S more seconds (resume), eval of the trained policy, pack results into $OUT
+#   PHASE=1: install tqdm, eval of the prior replay (ablation=prior_only), train for TRAIN_S seconds, eval
+#   PHASE=2: train for TRAIN_S more seconds (resuming phase 1), eval; each phase packs its results into $OUT
 set -uo pipefail
 export PYTHONPATH=/tmp/site:$PWD PYTHONUNBUFFERED=1
+SIM=${SIM:-mujoco_warp}; DEVICE=${DEVICE:-cuda}
 PHASE=${PHASE:-1}; N=${N:-4096}; TRAIN_S=${TRAIN_S:-300}; EPISODES=${EPISODES:-512}
 R=/tmp/runs
 mkdir -p "$R" "${OUT:-/tmp/out}"
-common=(+task=sync sim=mujoco_warp device=cuda scene_file=.bench/train_sync_scene.pkl train.processed=.bench/processed_sync
+common=(+task=sync sim=$SIM device=$DEVICE scene_file=.bench/train_sync_scene.pkl train.processed=.bench/processed_sync
         hydra.output_subdir=null)
 if [ "$PHASE" = 1 ]; then
   python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl
@@ -21,13 +22,11 @@ fi
 python3 -m demobot "${common[@]}" stage=train train.num_envs="$N" train.iterations=100000 train.time_limit_s="$TRAIN_S" \
   train.checkpoint_every=10 train.keep_checkpoints=1 train.export=false train.resume="$([ "$PHASE" = 1 ] && echo null || echo "$R/train")" \
   hydra.run.dir="$R/train$PHASE" 2>&1 | tail -5
-# phase 2 writes into train2/ and resumes train/ (phase 1's run folder is moved there first)
+ck=$(ls "$R"/train$PHASE/checkpoints/*.pt | tail -1)
+python3 -m demobot "${common[@]}" stage=eval eval.episodes="$EPISODES" eval.video=false eval.checkpoint="$ck" \
+  hydra.run.dir="$R/eval$PHASE" 2>&1 | tail -5
+cp "$ck" "${OUT:-/tmp/out}/"
+# phase 2 resumes train/ (phase 1's run folder, moved there) and writes train2/
 if [ "$PHASE" = 1 ]; then mv "$R/train1" "$R/train"; fi
-if [ "$PHASE" = 2 ]; then
-  ck=$(ls "$R"/train2/checkpoints/*.pt | tail -1)
-  python3 -m demobot "${common[@]}" stage=eval eval.episodes="$EPISODES" eval.video=false eval.checkpoint="$ck" \
-    hydra.run.dir="$R/eval" 2>&1 | tail -5
-  cp "$ck" "${OUT:-/tmp/out}/"
-fi
 tar czf "${OUT:-/tmp/out}/runs_phase$PHASE.tgz" -C "$R" --exclude='*.pt' .
 ls -la "$R"/*
