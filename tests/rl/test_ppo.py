@@ -10,7 +10,7 @@ from torchrl.envs.utils import check_env_specs
 from demobot.rl.policy import LOG_PROB_KEY, build_actor_critic
 from demobot.rl.ppo import PPO, PPOConfig
 
-SMALL = {"hidden_dims": (32, 32)}
+SMALL = {"hidden_dims": (32, 32), "min_mini_batch_size": 1}  # the minibatch counts these tests ask for
 
 
 def fake_batch(n=4, t=6, obs_dim=5, act_dim=3, ppo=None, seed=0):
