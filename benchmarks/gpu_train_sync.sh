@@ -11,6 +11,8 @@ SIM=${SIM:-mujoco_warp}; DEVICE=${DEVICE:-cuda}
 PHASE=${PHASE:-1}; N=${N:-4096}; TRAIN_S=${TRAIN_S:-300}; EPISODES=${EPISODES:-512}
 R=/tmp/runs
 mkdir -p "$R" "${OUT:-/tmp/out}"
+# results are packed after every step: a command cut off by its time limit still returns what it finished
+pack() { tar czf "${OUT:-/tmp/out}/runs_phase$PHASE.tgz" -C "$R" --exclude='*.pt' . ; }
 common=(+task=sync sim=$SIM device=$DEVICE scene_file=.bench/train_sync_scene.pkl train.processed=.bench/processed_sync
         hydra.output_subdir=null)
 if [ "$PHASE" = 1 ]; then
@@ -18,15 +20,17 @@ if [ "$PHASE" = 1 ]; then
   nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$R/card.txt"
   python3 -m demobot "${common[@]}" stage=eval ablation=prior_only eval.episodes="$EPISODES" eval.video=false \
     hydra.run.dir="$R/prior_only" 2>&1 | tail -5
+  pack
 fi
 python3 -m demobot "${common[@]}" stage=train train.num_envs="$N" train.iterations=100000 train.time_limit_s="$TRAIN_S" \
   train.checkpoint_every=10 train.keep_checkpoints=1 train.export=false train.resume="$([ "$PHASE" = 1 ] && echo null || echo "$R/train")" \
   hydra.run.dir="$R/train$PHASE" 2>&1 | tail -5
+pack
 ck=$(ls "$R"/train$PHASE/checkpoints/*.pt | tail -1)
 python3 -m demobot "${common[@]}" stage=eval eval.episodes="$EPISODES" eval.video=false eval.checkpoint="$ck" \
   hydra.run.dir="$R/eval$PHASE" 2>&1 | tail -5
 cp "$ck" "${OUT:-/tmp/out}/"
 # phase 2 resumes train/ (phase 1's run folder, moved there) and writes train2/
 if [ "$PHASE" = 1 ]; then mv "$R/train1" "$R/train"; fi
-tar czf "${OUT:-/tmp/out}/runs_phase$PHASE.tgz" -C "$R" --exclude='*.pt' .
+pack
 ls -la "$R"/*
