@@ -48,6 +48,15 @@ def main(cfg: DictConfig):
 def _run_and_print(cfg: DictConfig, run_dir: Path):
     result = run(cfg, run_dir)
     print(OmegaConf.to_yaml(OmegaConf.create({k: v for k, v in result.items() if k != "final"})))
+    return objective(result)
+
+
+def objective(result: dict) -> float | None:
+    """What a sweeper maximises (hydra/sweeper=optuna): mean sub-goals reached at the end of training
+    (train and all stages), else the scene check's physics steps/s."""
+    train = result.get("train", result) if result.get("stage") in ("train", "all") else None
+    if train is not None and "objective" in train:
+        return float(train["objective"])
     return result.get("physics_steps_per_s")
 
 

@@ -44,11 +44,15 @@ def run_train(cfg, run_dir: Path) -> dict:
     trainer = Trainer(cfg, env, run_dir)
     rows = trainer.run()
     last = rows[-1] if rows else {}
+    ended = [r["subgoals_reached"] for r in rows if r.get("subgoals_reached") == r.get("subgoals_reached")
+             and r.get("subgoals_reached") is not None]  # NaN: no episode ended in that iteration
     summary = {"stage": "train", "task": env.task.task_name, "sim": env.sim.name, "device": str(env.device),
                "num_envs": env.n, "iterations": trainer.iteration, "env_steps": trainer.env_steps,
                "processed": str(art.resolve()), "metrics": str(run_dir / "metrics.csv"),
                "checkpoint": str(trainer.ckpt.checkpoints()[-1]) if trainer.ckpt.checkpoints() else None,
-               "final": {k: last.get(k) for k in ("subgoals_reached", "success_rate", "fps/env_steps_per_s")}}
+               "final": {k: last.get(k) for k in ("subgoals_reached", "success_rate", "fps/env_steps_per_s")},
+               # the sweepers' objective: mean sub-goals reached over the last 10 iterations that ended episodes
+               "objective": float(sum(ended[-10:]) / len(ended[-10:])) if ended else 0.0}
     if cfg.train.get("export", True):
         from demobot.rl.export import export_policy
         from demobot.rl.policy import actor_mean_module
