@@ -32,8 +32,10 @@ def test_stage_all_writes_the_artifact_and_report(processed):
     proc = summary["process"]
     art = Path(proc["artifact"])
     for f in ("processed.json", "processed.npz", "process_report.md", "process_report.json", "mano_overlay.png",
-              "object_tracks.png"):
+              "object_tracks.png", "retarget_figure.png"):
         assert (art / f).is_file(), f
+    assert (art / "retarget_figure.png").stat().st_size > 20_000  # 2 hands x 4 keyframes of 3D skeletons
+    assert "retarget_figure.png" in (art / "process_report.md").read_text()
     meta, arrays = load_processed(art, task="sync")
     assert [s["label"] for s in meta["segments"]] == ["reach", "lift", "align", "pre_insert", "insert"]
     assert arrays["q"].shape == (proc["num_frames"], 46) and np.isfinite(arrays["q"]).all()

@@ -185,6 +185,8 @@ def process_demo(demo, task, scene, plugins: dict, cfg_align: dict, cfg_mano: di
                                                 [(k.frame, k.label) for k in demo.keyframes])
     arrays = {"q": q, "reachable": reachable, **{f"object_{n}": t.poses for n, t in refined.items()},
               **{f"hand_joints_{s}": joints[s] for s in sides}}
+    for r, hm in zip(scene.info.robots, hands):  # the retargeted hand as solved (for the report's figure)
+        arrays.update({f"hand_q_{r.name}": hm.q, f"hand_base_{r.name}": hm.base, f"hand_tip_err_{r.name}": hm.tip_err})
     kp = {o.name: make_object(o.name, o.shape, **o.params).keypoints for o in task.objects}
     seg_meta = []
     for i, s in enumerate(segments):

@@ -1,4 +1,5 @@
-"""The process report: JSON, a short markdown, and figures (MANO joints on frames, object tracks)."""
+"""The process report: JSON, a short markdown, and figures (MANO joints on frames, object tracks, the
+retargeted robot hands beside the human hands)."""
 from __future__ import annotations
 
 import json
@@ -9,6 +10,7 @@ import numpy as np
 
 from demobot.demo.synthetic.generate import project
 from demobot.hands.keypoints import BONES
+from demobot.pipeline.retarget_figure import pick_frames, write_retarget_figure
 from demobot.utils.io import write_atomic
 
 
@@ -36,6 +38,11 @@ def _markdown(report: dict) -> str:
         lines.append(f"| {r} | {v['retarget_tip_err_mm']} | {v['ik_pos_err_mm_reachable']} / {v['ik_rot_err_deg_reachable']} | "
                      f"{v['ik_unreachable_frames']} |")
     lines += ["", "Segments: " + ", ".join(f"{s['label']} [{s['start']}-{s['end']}]" for s in report["segments"]), ""]
+    lines += ["## Figures", "", "- `mano_overlay.png`: aligned MANO joints projected on frames",
+              "- `object_tracks.png`: refined object positions over time, keyframes in grey",
+              "- `retarget_figure.png`: per robot hand and keyframe, the human hand (MANO joints, orange) and the "
+              "retargeted Allegro hand (pinocchio FK at the retargeted joints and palm pose, scaled back to human size "
+              "by 1/scale, blue), fingertip pairs dashed, per-finger tip error (mm) in the titles", ""]
     return "\n".join(lines)
 
 
@@ -61,6 +68,8 @@ def write_report(out: Path, report: dict, demo, arrays: dict, task, joints: dict
         frames = np.linspace(0, demo.num_frames - 1, 4).astype(int)
         ok, png = cv2.imencode(".png", _overlay(demo, joints, frames))
         write_atomic(out / "mano_overlay.png", png.tobytes())
+        write_retarget_figure(out / "retarget_figure.png", [(r.name, r.hand) for r in task.robots], joints, arrays,
+                              report, pick_frames(demo))
     import matplotlib
 
     matplotlib.use("Agg")
