@@ -8,8 +8,17 @@ first frame starts from the task's initial layout (the task file's object positi
 fitness (share of points within ``inlier`` of the mesh) falls below ``min_fitness``, or with fewer
 than ``min_points`` points, is lost: the previous pose is held, the frame is marked invalid and
 the next frame tries again from there (recovery). Poses are returned in the camera frame.
+
+With ``masks.dir`` set (SAM-Track id masks, :mod:`demobot.objects.masks`), an object's points in a frame
+that has a mask file are the pixels of its mask (optionally eroded by ``mask_erode`` pixels against
+depth edges; the object's edges constrain ICP, so 0 by default; above the
+table, within ``mask_radius`` of its predicted mesh) instead of the colour/depth/hand segmentation; an
+empty mask means the object is not visible (lost). Frames without a mask file fall back to the
+segmentation above. ``self.report`` counts, per object, the frames of each kind.
 """
 from __future__ import annotations
+
+import logging
 
 import cv2
 import numpy as np
@@ -18,8 +27,11 @@ from scipy.spatial import cKDTree
 from tqdm import tqdm
 
 from demobot.hands.keypoints import BONES, palm_frame
+from demobot.objects.masks import load_demo_masks, masks_config
 from demobot.objects.registry import OBJECT_ESTIMATOR
 from demobot.objects.track import ObjectTrack
+
+log = logging.getLogger(__name__)
 
 
 def backproject(depth: np.ndarray, K: np.ndarray, stride: int = 2) -> tuple[np.ndarray, np.ndarray]:
@@ -58,11 +70,15 @@ def _carrier(hands: np.ndarray, centre: np.ndarray, radius: float = 0.10) -> int
 class DepthICP:
     def __init__(self, stride: int = 2, mesh_points: int = 1500, inlier: float = 0.006, iters: int = 30,
                  min_fitness: float = 0.6, min_points: int = 12, assign_radius: float = 0.03, table_margin: float = 0.004,
-                 max_points: int = 1500, hand_radius: float = 0.02, seed: int = 0):
+                 max_points: int = 1500, hand_radius: float = 0.02, masks: dict | None = None,
+                 mask_radius: float = 0.05, mask_erode: int = 0, seed: int = 0):
         self.stride, self.mesh_points, self.inlier, self.iters = stride, mesh_points, inlier, iters
         self.min_fitness, self.min_points, self.assign_radius = min_fitness, min_points, assign_radius
         self.table_margin, self.max_points, self.seed = table_margin, max_points, seed
-        self.hand_radius = hand_radius
+        self.hand_radius, self.mask_radius, self.mask_erode = hand_radius, mask_radius, mask_erode
+        masks_config(masks)  # a malformed masks block fails at build time
+        self.masks = masks
+        self.report: dict = {}
 
     _grid = [np.array([dx, dy, 0.0]) for dx in (-0.015, 0.0, 0.015) for dy in (-0.015, 0.0, 0.015)]
 
@@ -101,15 +117,19 @@ class DepthICP:
         valid = {n: np.zeros(demo.num_frames, bool) for n in names}
         fitness = {n: np.zeros(demo.num_frames) for n in names}
         top = table_top if table_top is not None else min(p[2, 3] for p in pose.values())
+        masks = load_demo_masks(demo, self.masks)
+        counts = {n: {"mask_frames": 0, "own_segmentation_frames": 0} for n in names}
+        kernel = np.ones((2 * self.mask_erode + 1,) * 2, np.uint8)
         for i in tqdm(range(demo.num_frames), desc="object ICP", unit="frame", disable=demo.num_frames < 30):
             pc, vu = backproject(demo.depth(i), K, self.stride)
-            skin = skin_mask(demo.rgb(i))[vu[:, 0], vu[:, 1]]
-            pw = pc @ T_wc[:3, :3].T + T_wc[:3, 3]
-            keep = (pw[:, 2] > top + self.table_margin) & ~skin
-            pw = pw[keep]
-            if hand_joints is not None and len(pw):
-                bones = _densify(hand_joints[i].reshape(-1, 21, 3))
-                pw = pw[cKDTree(bones).query(pw)[0] > self.hand_radius]
+            pw_all = pc @ T_wc[:3, :3].T + T_wc[:3, 3]
+            above = pw_all[:, 2] > top + self.table_margin
+            frame_masks = {n: masks.get(n, i) for n in names} if masks is not None else {}
+            frame_masks = {n: m for n, m in frame_masks.items() if m is not None}
+            own = [n for n in names if n not in frame_masks]
+            claimed = np.zeros(len(pw_all), bool)
+            for m in frame_masks.values():
+                claimed |= m[vu[:, 0], vu[:, 1]]
             # predict: an object near a hand moves with that hand (this is also how a lost object that is
             # being carried is found again); otherwise constant velocity
             guess = {}
@@ -121,11 +141,28 @@ class DepthICP:
                     guess[n] = H1 @ np.linalg.inv(H0) @ pose[n]
                 else:
                     guess[n] = pose[n] @ (np.linalg.inv(prev[n]) @ pose[n]) if valid_prev[n] else pose[n]
-            dist = np.stack([trees[n].query((pw - guess[n][:3, 3]) @ guess[n][:3, :3])[0] for n in names], 1)
-            owner = np.argmin(dist, 1)
-            near = dist[np.arange(len(pw)), owner] < self.assign_radius
-            for k, n in enumerate(names):
-                pts = pw[near & (owner == k)]
+            points = {}
+            for n, m in frame_masks.items():  # the imported mask is the object's segmentation
+                inner = cv2.erode(m.astype(np.uint8), kernel).astype(bool) if self.mask_erode > 0 else m
+                pts = pw_all[inner[vu[:, 0], vu[:, 1]] & above]
+                if len(pts):
+                    pts = pts[trees[n].query((pts - guess[n][:3, 3]) @ guess[n][:3, :3])[0] < self.mask_radius]
+                points[n] = pts
+                counts[n]["mask_frames"] += 1
+            if own:  # the others: colour/depth background segmentation, minus the other objects' masks
+                skin = skin_mask(demo.rgb(i))[vu[:, 0], vu[:, 1]]
+                pw = pw_all[above & ~skin & ~claimed]
+                if hand_joints is not None and len(pw):
+                    bones = _densify(hand_joints[i].reshape(-1, 21, 3))
+                    pw = pw[cKDTree(bones).query(pw)[0] > self.hand_radius]
+                dist = np.stack([trees[n].query((pw - guess[n][:3, 3]) @ guess[n][:3, :3])[0] for n in own], 1)
+                owner = np.argmin(dist, 1)
+                near = dist[np.arange(len(pw)), owner] < self.assign_radius
+                for k, n in enumerate(own):
+                    points[n] = pw[near & (owner == k)]
+                    counts[n]["own_segmentation_frames"] += 1
+            for n in names:
+                pts = points[n]
                 if len(pts) > self.max_points:
                     pts = pts[rng.choice(len(pts), self.max_points, replace=False)]
                 ok = False
@@ -149,4 +186,10 @@ class DepthICP:
                 valid[n][i] = ok
                 valid_prev[n] = ok and i > 0 and valid[n][i - 1]
                 out[n][i] = T_cw @ pose[n]
+        self.report = {n: {**counts[n], "frames_lost": int((~valid[n]).sum())} for n in names}
+        if masks is not None:
+            self.report["missing_mask_frames"] = masks.missing_frames
+            log.info("object ICP: SAM-Track masks used in %s frames, own segmentation in %s (%d frames without a mask file)",
+                     {n: c["mask_frames"] for n, c in counts.items()},
+                     {n: c["own_segmentation_frames"] for n, c in counts.items()}, masks.missing_frames)
         return {n: ObjectTrack(poses=out[n], valid=valid[n], frame="camera") for n in names}

@@ -128,6 +128,7 @@ def process_demo(demo, task, scene, plugins: dict, cfg_align: dict, cfg_mano: di
     context = {"init_poses": init, "table_top": task.table_height, "hand_joints": np.stack([joints[s] for s in sides], 1)}
     with timer.stage("object_estimation"):
         cam_tracks = plugins["object_estimator"].estimate(demo, context)
+    report["object_estimator"] = getattr(plugins["object_estimator"], "report", {})  # masks used, frames lost
     world = {n: ObjectTrack(T_wc @ t.poses, t.valid, "world") for n, t in cam_tracks.items()}
     with timer.stage("pose_refinement"):
         refined = plugins["pose_refiner"].refine(world, task, demo.keyframes)
