@@ -199,9 +199,6 @@ def process_demo(demo, task, scene, plugins: dict, cfg_align: dict, cfg_mano: di
     report["segments"] = seg_meta
     report["time_s"] = {k: round(v, 3) for k, v in timer.times.items()}
     report["time_s"]["total"] = round(sum(timer.times.values()), 3)
-    joint_names = [None] * m.nu
-    for r in scene.info.robots:
-        for k, jn in enumerate(r.joint_names):
-            joint_names[int(r.actuator_ids[k])] = jn
-    meta = {"task": task.task_name, "fps": demo.fps, "joint_names": joint_names, "segments": seg_meta}
+    meta = {"task": task.task_name, "fps": demo.fps, "joint_names": scene.info.actuator_joint_names(),
+            "segments": seg_meta}
     return meta, arrays, report
