@@ -167,7 +167,8 @@ class ResidualEnv(EnvBase):
     def _step(self, tensordict):
         target = self.targets(tensordict.get("action"))
         self.sim.step(self.cfg.decimation, self.c.actuator.control(target))
-        fault = self.sim.nan() | self.sim.overflow()
+        nan, overflow = self.sim.nan(), self.sim.overflow()
+        fault = nan | overflow
         rd = self.reader.read()
         seg, th = self.seg, self.thresholds()
         pq = self.subgoals.quantities(rd, seg)
@@ -209,7 +210,7 @@ class ResidualEnv(EnvBase):
         self.ep_len += 1
         done = terminated | truncated
         in_goal = self.prior.seg_stage[seg] == GOAL
-        self.stats.step(reward, parts, fault, self.sim.overflow(), self.sim.nan(),
+        self.stats.step(reward, parts, fault, overflow, nan,
                         goal_ok=done_seg & in_goal & ~fault, goal_fail=done & ~success & ~done_seg & in_goal)
         if done.any():
             self.stats.episodes(done, self.seg + success.long(), self.start_seg, success, self.ep_return,
