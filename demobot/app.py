@@ -13,12 +13,11 @@ from omegaconf import DictConfig, OmegaConf
 
 from demobot import plugin_loader
 from demobot.errors import DemoBotError
-from demobot.utils.io import write_atomic
+from demobot.utils.io import FAILED, write_atomic
 
 log = logging.getLogger("demobot")
 # conf/ sits beside the package (design card layout); an absolute path keeps Hydra from reading it as a module.
 CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
-FAILED = "FAILED"  # a sweep job that raised leaves this file (the error) in its folder; demobot.report lists it
 
 
 def run(cfg: DictConfig, run_dir: Path) -> dict:

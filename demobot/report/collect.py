@@ -15,9 +15,9 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from demobot.errors import DemoBotError
+from demobot.utils.io import FAILED
 
 METRICS, EVAL, TRAIN_SUMMARY, VIDEO = "metrics.csv", "eval.json", "train_summary.json", "rollout.mp4"
-FAILED = "FAILED"  # written by demobot.app for a sweep job that raised (not imported: demobot.app imports torch)
 # a folder with any of these is a job's folder (a job that failed at once has only .hydra/ and FAILED)
 MARKERS = (METRICS, EVAL, TRAIN_SUMMARY, FAILED, ".hydra", "summary.json")
 SEED_DIR = re.compile(r"seed(\d+)")

@@ -1,42 +1,21 @@
 """Stage ``demo``: the task's synthetic demonstration, written once and reused while its script is unchanged."""
 from __future__ import annotations
 
-import fcntl
 import hashlib
 import json
-from contextlib import contextmanager
 from pathlib import Path
 
 from demobot.components import as_dict, build_task
 from demobot.demo.format import DemoError, open_demo
 from demobot.demo.synthetic.generate import generate_demo
 from demobot.errors import ConfigError
-from demobot.utils.io import write_json
+from demobot.utils.io import folder_lock, write_json
 
 
 def _script_hash(task, demo_cfg: dict) -> str:
     payload = {"demo": demo_cfg, "objects": [o.__dict__ for o in task.objects],
                "segments": [s.__dict__ for s in task.segments], "table_height": task.table_height}
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:16]
-
-
-@contextmanager
-def folder_lock(folder):
-    """Hold an exclusive lock on ``<folder>.lock`` while a cached folder is checked and (re)built.
-
-    The jobs of a sweep share one demo and one processed artifact per task; started together, each would
-    see no cache, build it, and replace the folder while another reads it. With the lock the first builds
-    and the others wait, then find the cache. flock is released when the process dies, so a killed job
-    leaves no stale lock (the empty .lock file stays; it is harmless).
-    """
-    lock = Path(f"{Path(folder)}.lock")
-    lock.parent.mkdir(parents=True, exist_ok=True)
-    with lock.open("a") as f:
-        fcntl.flock(f, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(f, fcntl.LOCK_UN)
 
 
 def run_demo(cfg, run_dir: Path) -> dict:

@@ -17,8 +17,7 @@ from demobot.pipeline.report import write_report
 from demobot.retarget.registry import ARM_IK, RETARGETER
 from demobot.scene.builder import build_scene
 from demobot.segment.registry import SEGMENTER
-from demobot.stages.demo import folder_lock
-from demobot.utils.io import write_json
+from demobot.utils.io import folder_lock, write_json
 
 KINDS = {"hand_estimator": HAND_ESTIMATOR, "object_estimator": OBJECT_ESTIMATOR, "pose_refiner": POSE_REFINER,
          "retargeter": RETARGETER, "arm_ik": ARM_IK, "segmenter": SEGMENTER}

@@ -173,10 +173,3 @@ def test_the_report_reads_metrics_as_the_logger_does(sweep):
     assert len(fast) == len(full) == 8
     for a, b in zip(fast, full):
         assert set(a) == set(COLUMNS) and np.allclose([a[c] for c in COLUMNS], [b[c] for c in COLUMNS], equal_nan=True)
-
-
-def test_the_failed_marker_is_the_one_the_app_writes():
-    from demobot.app import FAILED
-    from demobot.report.collect import FAILED as READ
-
-    assert FAILED == READ
