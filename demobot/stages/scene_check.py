@@ -14,24 +14,14 @@ import io
 import time
 from pathlib import Path
 
-import numpy as np
 import torch
-import trimesh
 from tqdm import tqdm
 
 from demobot.components import build_components
-from demobot.objects import make_object
-from demobot.rewards.base import RewardContext
+from demobot.envs.readout import SceneReader
+from demobot.envs.rewards import pair_context
 from demobot.tasks.spec import STAGE_TYPES
 from demobot.utils.io import write_atomic, write_json
-from demobot.utils.rotations import quat_apply
-
-
-def _surface_samples(task, obj_name: str, n: int = 64) -> np.ndarray:
-    placement = next(o for o in task.objects if o.name == obj_name)
-    mesh = make_object(placement.name, placement.shape, **placement.params).visual
-    pts, _ = trimesh.sample.sample_surface(mesh, n, seed=0)
-    return np.asarray(pts)
 
 
 def run_scene_check(cfg, run_dir: Path) -> dict:
@@ -47,8 +37,8 @@ def run_scene_check(cfg, run_dir: Path) -> dict:
     seg = task.segments[0] if task.segments else None
     pairs = [(info.robot(task.hands[o]), info.object(o)) for o in (seg.objects if seg else [])]
     stage = torch.full((n,), STAGE_TYPES.index(seg.stage) if seg else 0, dtype=torch.long, device=dev)
-    surface = {o.name: torch.as_tensor(_surface_samples(task, o.name), dtype=torch.float32, device=dev)
-               for _, o in pairs}
+    reader = SceneReader(sim)
+    robot_index = {r.name: i for i, r in enumerate(info.robots)}
     goal = {o.name: sim.site_pos(o.keypoint_sites).float().clone() for _, o in pairs}
 
     qa = torch.as_tensor(info.actuator_qpos_adr, device=dev)
@@ -70,18 +60,10 @@ def run_scene_check(cfg, run_dir: Path) -> dict:
                "contacts": float(sim.contact_count().float().mean()),
                "overflow": int(sim.overflow().sum()), "nan": int(sim.nan().sum()),
                "tracking_err": float((sim.get("qpos")[:, qa].float() - target).abs().max())}
+        rd = reader.read()
         for r, o in pairs:
-            pos, quat = sim.body_pose([o.body])
-            pos, quat = pos[:, 0].float(), quat[:, 0].float()
-            kps = sim.site_pos(o.keypoint_sites).float()
-            ctx = RewardContext(
-                hand_pos=sim.body_pose([r.palm_body])[0][:, 0].float(),
-                fingertips=sim.body_pose(r.fingertip_bodies)[0].float(),
-                object_com=sim.get("xipos")[:, o.body].float(),
-                object_surface=quat_apply(quat[:, None], surface[o.name][None]) + pos[:, None],
-                object_keypoints=kps, goal_keypoints=goal[o.name],
-                object_height=kps[..., 2].min(-1).values - info.table_top, stage=stage,
-                events={}, thresholds=thresholds)
+            height = rd.kp[o.name][..., 2].min(-1).values - info.table_top
+            ctx = pair_context(rd, robot_index[r.name], o.name, goal[o.name], height, stage, {}, thresholds)
             total, parts = c.rewards(ctx)
             row[f"reward/{r.name}/{o.name}"] = float(total.mean())
             for name, v in parts.items():
