@@ -54,7 +54,7 @@ train:                # stage `train`: residual PPO (demobot/rl/trainer.py)
 eval:                 # stage `eval`: episodes from randomized initial object poses (always from s0)
   episodes: 20
   num_envs: null      # null = one world per episode
-  checkpoint: null    # null = this run's newest checkpoint (zero residual when training is off)
+  checkpoint: null    # a .pt file, a run folder, or auto (newest of this task/ablation/seed); null = this run's own (auto for stage=eval alone)
   video: true         # rollout.mp4 of the first episode (needs offscreen GL: MUJOCO_GL=egl)
   video_camera: front
 

@@ -100,3 +100,17 @@ def test_stage_all_trains_checkpoints_evaluates_renders_and_exports(processed):
     for f in ("policy.ts", "policy.onnx", "policy.json"):
         assert (run / "policy" / f).is_file(), f
     assert train["export"]["torchscript_max_err"] < 1e-5
+
+
+def test_standalone_eval_loads_a_named_run_and_refuses_to_guess(processed):
+    tmp, _, args = processed
+    base = [a for a in args if not a.startswith(("stage=", "hydra.run.dir="))]
+    ok = subprocess.run(base + ["stage=eval", f"eval.checkpoint={tmp}/run", f"hydra.run.dir={tmp}/eval_named",
+                                "eval.video=false"], cwd=ROOT, capture_output=True, text=True)
+    assert ok.returncode == 0, ok.stderr[-2000:]
+    assert json.loads((tmp / "eval_named" / "eval.json").read_text())["policy"].endswith("ckpt_000002.pt")
+    # alone, stage=eval looks for this task/ablation/seed's runs (train.resume_search): none under an empty cwd
+    bad = subprocess.run(base + ["stage=eval", f"hydra.run.dir={tmp}/eval_none", f"train.resume_search=[{tmp}/nothing/*]"],
+                         cwd=ROOT, capture_output=True, text=True)
+    assert bad.returncode != 0 and "eval.checkpoint=auto: no checkpoint" in bad.stderr
+    assert not (tmp / "eval_none" / "eval.json").exists()

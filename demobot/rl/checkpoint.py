@@ -7,6 +7,7 @@ RNG states, the iteration) plus a format marker.
 """
 from __future__ import annotations
 
+import glob
 import os
 import pickle
 import re
@@ -137,6 +138,16 @@ class CheckpointDir:
             except CheckpointError as e:
                 warnings.warn(f"skipping unreadable checkpoint: {e}", stacklevel=2)
         return None
+
+
+def resume_candidates(train_cfg, exclude=None) -> list[Path]:
+    """Run folders matching ``train.resume_search`` (globs, relative to the working directory or absolute)."""
+    try:
+        patterns = list(train_cfg.get("resume_search") or [])
+    except Exception:  # noqa: BLE001 - composed outside a Hydra app: no ${hydra:...} to resolve
+        patterns = []
+    skip = Path(exclude).resolve() if exclude is not None else None
+    return sorted({Path(p) for pattern in patterns for p in glob.glob(str(pattern)) if Path(p).resolve() != skip})
 
 
 def find_resume(resume: str | os.PathLike | None, candidates: list[Path]) -> Path | None:

@@ -18,7 +18,7 @@ from tensordict import TensorDict
 from tqdm import tqdm
 
 from demobot.components import as_dict
-from demobot.rl.checkpoint import CheckpointDir, find_resume, load_checkpoint
+from demobot.rl.checkpoint import CheckpointDir, find_resume, load_checkpoint, resume_candidates
 from demobot.rl.logger import MetricsLogger, read_metrics
 from demobot.rl.ppo import PPO, PPOConfig
 
@@ -72,13 +72,7 @@ class Trainer:
 
     # --- resume ------------------------------------------------------------------------------------
     def _maybe_resume(self):
-        try:
-            patterns = list(self.tcfg.get("resume_search") or [])
-        except Exception:  # noqa: BLE001 - composed outside a Hydra app: no ${hydra:...} to resolve
-            patterns = []
-        candidates = sorted({Path(p) for pattern in patterns for p in Path().glob(pattern)
-                             if Path(p).resolve() != self.run_dir.resolve()})
-        path = find_resume(self.tcfg.get("resume"), candidates)
+        path = find_resume(self.tcfg.get("resume"), resume_candidates(self.tcfg, exclude=self.run_dir))
         if path is None:
             self.td = self.env.reset()
             return None

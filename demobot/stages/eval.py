@@ -15,12 +15,25 @@ log = logging.getLogger("demobot.eval")
 
 
 def _policy(cfg, env, run_dir: Path):
-    """The deterministic policy to evaluate and where it came from (zero residual = replay of the prior)."""
-    from demobot.rl.checkpoint import CheckpointDir, load_checkpoint
+    """The deterministic policy to evaluate and where it came from (zero residual = replay of the prior).
+
+    ``eval.checkpoint``: a file, a run folder, or ``auto`` (the newest checkpoint of this task, ablation and
+    seed under ``train.resume_search``); null = this run's own checkpoints, or ``auto`` when ``stage=eval``
+    runs alone (its fresh run folder has none), which then fails instead of silently replaying the prior.
+    """
+    from demobot.errors import ConfigError
+    from demobot.rl.checkpoint import CheckpointDir, find_resume, load_checkpoint, resume_candidates
 
     path, state = cfg.eval.get("checkpoint"), None
+    if not path and cfg.stage == "eval" and cfg.train.enabled:
+        path = "auto"
     if path:
-        state = load_checkpoint(path)
+        found = find_resume(path, resume_candidates(cfg.train, exclude=run_dir))
+        if found is None:
+            raise ConfigError(f"eval.checkpoint={path}: no checkpoint of this task/ablation/seed under "
+                              f"train.resume_search; pass eval.checkpoint=<file|run folder>, or ablation=prior_only "
+                              f"to evaluate the prior")
+        path, state = found, load_checkpoint(found)
     elif cfg.train.enabled:
         found = CheckpointDir(run_dir / "checkpoints").latest_loadable()
         path, state = found if found else (None, None)
