@@ -36,6 +36,7 @@ env:                  # the residual-RL environment (demobot/envs/config.py)
   drop_height: 0.01   # m: an object this low during an in-air goal segment was dropped
   fall_height: 0.10   # m below the table top: the object left the table
   sync_window_s: 0.5  # B_sync window w
+  velocity_feedforward: true  # the actuator's qd_des = the demo's velocity (false: 0, the arms lag the prior)
 
 train:                # stage `train`: residual PPO (demobot/rl/trainer.py)
   enabled: true       # ablation=prior_only turns it off

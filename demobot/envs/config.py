@@ -17,6 +17,7 @@ class EnvConfig:
     drop_height: float = 0.01  # m: an object this low during an in-air goal segment was dropped
     fall_height: float = 0.10  # m below the table top: the object left the table
     sync_window_s: float = 0.5  # B_sync: both hands' goal events this close in time
+    velocity_feedforward: bool = True  # qd_des = the demo's velocity (actuator model eq.); false: qd_des = 0
     # method (ablation switches)
     motion_prior: bool = True
     residual_clip: float | None = 0.25

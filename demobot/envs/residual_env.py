@@ -105,15 +105,30 @@ class ResidualEnv(EnvBase):
         return self.prior.action(self.seg, self._clock() + ahead, self.cfg.temporal_segments)
 
     def targets(self, residual: torch.Tensor) -> torch.Tensor:
+        return self.targets_and_velocity(residual)[0]
+
+    def targets_and_velocity(self, residual: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """Joint targets a [N, nu] and their velocity reference qd_des (the actuator model's q_dot_des).
+
+        qd_des is the demo's own velocity over the coming control step where a = a_demo + Delta_a holds
+        (zero where a joint limit or a curriculum replaced the target): without it the PD's damping
+        term brakes every demo motion and the arms lag the prior by up to 0.5 rad (measured on the sync
+        demo, tests/envs/test_prior_tracking.py). None when ``env.velocity_feedforward`` is off.
+        """
         clip = self.cfg.residual_clip
         delta = residual if clip is None else residual.clamp(-clip, clip)
-        target = torch.minimum(torch.maximum(self.demo_action() + delta, self.q_lo), self.q_hi)
+        a_demo = self.demo_action()
+        wanted = a_demo + delta
+        target = torch.minimum(torch.maximum(wanted, self.q_lo), self.q_hi)
         stage = self.prior.seg_stage[self.seg]
         for r, dims in enumerate(self.hand_dims):  # curricula see each robot's stage only where it acts
             stage_r = torch.where(self.subgoals.acting[self.seg, r], stage, -1)
             for cur in self.c.curricula.values():
                 target = cur.modify_targets(target, stage_r, dims, self.open_pose[dims])
-        return target
+        if not self.cfg.velocity_feedforward:
+            return target, None
+        qd_des = (self.demo_action(self.dt) - a_demo) / self.dt
+        return target, torch.where(target == wanted, qd_des, torch.zeros((), device=self.device))
 
     # --- observation -----------------------------------------------------------------------------
     def observe(self, rd=None) -> torch.Tensor:
@@ -165,8 +180,8 @@ class ResidualEnv(EnvBase):
 
     # --- step --------------------------------------------------------------------------------------
     def _step(self, tensordict):
-        target = self.targets(tensordict.get("action"))
-        self.sim.step(self.cfg.decimation, self.c.actuator.control(target))
+        target, qd_des = self.targets_and_velocity(tensordict.get("action"))
+        self.sim.step(self.cfg.decimation, self.c.actuator.control(target, qd_des))
         nan, overflow = self.sim.nan(), self.sim.overflow()
         fault = nan | overflow
         rd = self.reader.read()
