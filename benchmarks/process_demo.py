@@ -1,6 +1,6 @@
 """Time the demonstration pipeline on a 15-s, 30-fps, two-hand synthetic sync demo (CPU, offline estimators).
 
-    python benchmarks/process_demo.py [--seconds 15] [--out results/]
+    python benchmarks/process_demo.py [--seconds 15] [--out results/] [--demo-dir /tmp/sync_demo]
 
 Renders the demo first (not counted), then runs stage ``process`` with the default plug-ins
 (hand_estimator=synthetic, object_estimator=icp, pose_refiner=peg_hole, retargeter=fingertip_ik,
@@ -27,6 +27,8 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=15.0, help="demo length")
     ap.add_argument("--task", default="sync")
     ap.add_argument("--out", help="folder for process_demo.json")
+    ap.add_argument("--demo-dir", help="reuse the demo rendered in this folder (render it there first if it has "
+                                       "no demo.json); default: render into a temporary folder")
     args = ap.parse_args()
 
     from hydra import compose, initialize_config_dir
@@ -49,7 +51,11 @@ def main() -> None:
     demo_cfg = {**task.demo, "durations": {key: v * k for key, v in d.items()}}
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        demo = open_demo(generate_demo(task, Path(tmp) / "demo", demo_cfg, progress=False))
+        if args.demo_dir and (Path(args.demo_dir) / "demo.json").exists():
+            demo = open_demo(Path(args.demo_dir))
+        else:
+            demo_path = Path(args.demo_dir) if args.demo_dir else Path(tmp) / "demo"
+            demo = open_demo(generate_demo(task, demo_path, demo_cfg, progress=False))
         render_s = time.perf_counter() - t0
         t0 = time.perf_counter()
         plugins = {name: reg.build(as_dict(cfg[name])) for name, reg in KINDS.items()}
