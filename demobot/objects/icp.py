@@ -19,6 +19,8 @@ segmentation above. ``self.report`` counts, per object, the frames of each kind.
 from __future__ import annotations
 
 import logging
+from collections import deque
+from concurrent.futures import ThreadPoolExecutor
 
 import cv2
 import numpy as np
@@ -64,6 +66,20 @@ def _carrier(hands: np.ndarray, centre: np.ndarray, radius: float = 0.10) -> int
     d = [np.linalg.norm(h[[4, 8, 12, 16, 20]].mean(0) - centre) for h in hands]
     k = int(np.argmin(d))
     return k if d[k] < radius else None
+
+
+def _prefetch(demo, with_rgb: bool, ahead: int = 3):
+    """(depth, rgb or None) of every frame in order, decoded ``ahead`` frames ahead in a background thread
+    (OpenCV's decoding releases the GIL: it overlaps the ICP of the frames before)."""
+    def read(i):
+        return demo.depth(i), demo.rgb(i) if with_rgb else None
+
+    with ThreadPoolExecutor(1) as pool:
+        pending = deque(pool.submit(read, i) for i in range(min(ahead, demo.num_frames)))
+        for i in range(demo.num_frames):
+            if i + ahead < demo.num_frames:
+                pending.append(pool.submit(read, i + ahead))
+            yield pending.popleft().result()
 
 
 @OBJECT_ESTIMATOR.register("icp")
@@ -120,16 +136,14 @@ class DepthICP:
         masks = load_demo_masks(demo, self.masks)
         counts = {n: {"mask_frames": 0, "own_segmentation_frames": 0} for n in names}
         kernel = np.ones((2 * self.mask_erode + 1,) * 2, np.uint8)
+        # a point farther than this from an object's centre is farther than assign_radius / mask_radius
+        # from every point of its mesh: each frame's points are cropped to these spheres first
+        centroid = {n: samples[n].mean(0) for n in names}
+        reach = {n: float(np.linalg.norm(samples[n] - centroid[n], axis=1).max())
+                 + max(self.assign_radius, self.mask_radius) for n in names}
+        frames = _prefetch(demo, with_rgb=masks is None)
         for i in tqdm(range(demo.num_frames), desc="object ICP", unit="frame", disable=demo.num_frames < 30):
-            pc, vu = backproject(demo.depth(i), K, self.stride)
-            pw_all = pc @ T_wc[:3, :3].T + T_wc[:3, 3]
-            above = pw_all[:, 2] > top + self.table_margin
-            frame_masks = {n: masks.get(n, i) for n in names} if masks is not None else {}
-            frame_masks = {n: m for n, m in frame_masks.items() if m is not None}
-            own = [n for n in names if n not in frame_masks]
-            claimed = np.zeros(len(pw_all), bool)
-            for m in frame_masks.values():
-                claimed |= m[vu[:, 0], vu[:, 1]]
+            depth, rgb = next(frames)
             # predict: an object near a hand moves with that hand (this is also how a lost object that is
             # being carried is found again); otherwise constant velocity
             guess = {}
@@ -141,6 +155,22 @@ class DepthICP:
                     guess[n] = H1 @ np.linalg.inv(H0) @ pose[n]
                 else:
                     guess[n] = pose[n] @ (np.linalg.inv(prev[n]) @ pose[n]) if valid_prev[n] else pose[n]
+            pc, vu = backproject(depth, K, self.stride)
+            pw_all = pc @ T_wc[:3, :3].T + T_wc[:3, 3]
+            keep = pw_all[:, 2] > top + self.table_margin
+            near_any = np.zeros(len(pw_all), bool)
+            for n in names:
+                c = guess[n][:3, :3] @ centroid[n] + guess[n][:3, 3]
+                near_any |= ((pw_all - c) ** 2).sum(1) < reach[n] ** 2
+            keep &= near_any
+            pw_all, vu = pw_all[keep], vu[keep]
+            above = np.ones(len(pw_all), bool)  # (the crop kept only points above the table)
+            frame_masks = {n: masks.get(n, i) for n in names} if masks is not None else {}
+            frame_masks = {n: m for n, m in frame_masks.items() if m is not None}
+            own = [n for n in names if n not in frame_masks]
+            claimed = np.zeros(len(pw_all), bool)
+            for m in frame_masks.values():
+                claimed |= m[vu[:, 0], vu[:, 1]]
             points = {}
             for n, m in frame_masks.items():  # the imported mask is the object's segmentation
                 inner = cv2.erode(m.astype(np.uint8), kernel).astype(bool) if self.mask_erode > 0 else m
@@ -150,16 +180,23 @@ class DepthICP:
                 points[n] = pts
                 counts[n]["mask_frames"] += 1
             if own:  # the others: colour/depth background segmentation, minus the other objects' masks
-                skin = skin_mask(demo.rgb(i))[vu[:, 0], vu[:, 1]]
+                skin = skin_mask(rgb if rgb is not None else demo.rgb(i))[vu[:, 0], vu[:, 1]]
                 pw = pw_all[above & ~skin & ~claimed]
-                if hand_joints is not None and len(pw):
-                    bones = _densify(hand_joints[i].reshape(-1, 21, 3))
-                    pw = pw[cKDTree(bones).query(pw)[0] > self.hand_radius]
-                dist = np.stack([trees[n].query((pw - guess[n][:3, 3]) @ guess[n][:3, :3])[0] for n in own], 1)
+                # each point on its own: the nearest object's mesh within assign_radius (bounded queries:
+                # the far background costs nothing; a distance beyond the bound reads inf), then, of
+                # those points, the ones farther than hand_radius from the hand skeleton (the same
+                # points as filtering the hands out first, at a fraction of the queries)
+                dist = np.stack([trees[n].query((pw - guess[n][:3, 3]) @ guess[n][:3, :3],
+                                                distance_upper_bound=self.assign_radius)[0] for n in own], 1)
                 owner = np.argmin(dist, 1)
                 near = dist[np.arange(len(pw)), owner] < self.assign_radius
+                pw, owner = pw[near], owner[near]
+                if hand_joints is not None and len(pw):
+                    bones = _densify(hand_joints[i].reshape(-1, 21, 3))
+                    off_hand = cKDTree(bones).query(pw, distance_upper_bound=self.hand_radius)[0] > self.hand_radius
+                    pw, owner = pw[off_hand], owner[off_hand]
                 for k, n in enumerate(own):
-                    points[n] = pw[near & (owner == k)]
+                    points[n] = pw[owner == k]
                     counts[n]["own_segmentation_frames"] += 1
             for n in names:
                 pts = points[n]
