@@ -65,13 +65,22 @@ def _gmof(r2: torch.Tensor, sigma: float) -> torch.Tensor:
 
 def depth_at_joints(demo, track: HandTrack) -> np.ndarray:
     """The demo's depth (m) at each detected 2D joint [T,21]; 0 where invalid or outside the image."""
-    out = np.zeros(track.joints2d.shape[:2])
+    return depths_at_joints(demo, [track])[0]
+
+
+def depths_at_joints(demo, tracks: list[HandTrack]) -> list[np.ndarray]:
+    """:func:`depth_at_joints` of several hands, each depth image read once for all of them."""
+    out = [np.zeros(tr.joints2d.shape[:2]) for tr in tracks]
     W, H = demo.camera.width, demo.camera.height
-    for f in np.flatnonzero(track.valid):
+    frames = np.flatnonzero(np.any([tr.valid for tr in tracks], axis=0))
+    for f in frames:
         d = demo.depth(int(f))
-        uv = np.round(track.joints2d[f]).astype(int)
-        inside = (uv[:, 0] >= 0) & (uv[:, 0] < W) & (uv[:, 1] >= 0) & (uv[:, 1] < H)
-        out[f, inside] = d[uv[inside, 1], uv[inside, 0]]
+        for tr, o in zip(tracks, out):
+            if not tr.valid[f]:
+                continue
+            uv = np.round(tr.joints2d[f]).astype(int)
+            inside = (uv[:, 0] >= 0) & (uv[:, 0] < W) & (uv[:, 1] >= 0) & (uv[:, 1] < H)
+            o[f, inside] = d[uv[inside, 1], uv[inside, 0]]
     return out
 
 

@@ -26,37 +26,62 @@ from demobot.hands import skeleton
 TIP_VERTICES = (745, 317, 444, 556, 673)  # thumb, index, middle, ring, little
 
 
+def _skew3(v: torch.Tensor) -> torch.Tensor:
+    """[..., 3] -> the cross-product matrices [..., 3, 3] (one stack: cheap to differentiate)."""
+    x, y, z = v.unbind(-1)
+    o = torch.zeros_like(x)
+    return torch.stack([o, -z, y, z, o, -x, -y, x, o], -1).reshape(v.shape[:-1] + (3, 3))
+
+
 def axis_angle_to_matrix(aa: torch.Tensor) -> torch.Tensor:
     """Rodrigues, batched and differentiable at zero: [..., 3] -> [..., 3, 3]."""
     theta2 = (aa * aa).sum(-1, keepdim=True)
     theta = torch.sqrt(theta2 + 1e-12)
     k = aa / theta
-    K = torch.zeros(aa.shape[:-1] + (3, 3), dtype=aa.dtype, device=aa.device)
-    K[..., 0, 1], K[..., 0, 2] = -k[..., 2], k[..., 1]
-    K[..., 1, 0], K[..., 1, 2] = k[..., 2], -k[..., 0]
-    K[..., 2, 0], K[..., 2, 1] = -k[..., 1], k[..., 0]
+    K = _skew3(k)
+    KK = k[..., :, None] * k[..., None, :] - (k * k).sum(-1)[..., None, None] * torch.eye(3, dtype=aa.dtype, device=aa.device)
     s, c = torch.sin(theta)[..., None], torch.cos(theta)[..., None]
     eye = torch.eye(3, dtype=aa.dtype, device=aa.device).expand_as(K)
     small = (theta2 < 1e-10)[..., None]  # first order near zero keeps the gradient finite
-    skew = torch.zeros_like(K)
-    skew[..., 0, 1], skew[..., 0, 2] = -aa[..., 2], aa[..., 1]
-    skew[..., 1, 0], skew[..., 1, 2] = aa[..., 2], -aa[..., 0]
-    skew[..., 2, 0], skew[..., 2, 1] = -aa[..., 1], aa[..., 0]
-    return torch.where(small, eye + skew, eye + s * K + (1 - c) * (K @ K))
+    return torch.where(small, eye + _skew3(aa), eye + s * K + (1 - c) * KK)  # K @ K = k k^T - |k|^2 I
+
+
+def _levels() -> list[tuple[np.ndarray, np.ndarray]]:
+    """MANO's tree by depth below the wrist: (joints, their parents) per level, so that every level's
+    transforms are one batched product (the tree is 5 fingers of 3 joints: 3 levels instead of 15 joints)."""
+    depth = np.zeros(len(skeleton.PARENTS), int)
+    for k, p in enumerate(skeleton.PARENTS):
+        depth[k] = 0 if p < 0 else depth[p] + 1
+    return [(np.flatnonzero(depth == lv), skeleton.PARENTS[depth == lv]) for lv in range(1, depth.max() + 1)]
+
+
+_LEVELS = _levels()
+
+
+def _chain_rt(rots: torch.Tensor, J: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """Global rotations [B,16,3,3] and positions [B,16,3] of MANO's tree from local rotations [B,16,3,3]
+    and rest joints [B,16,3] (joint k's frame: rotation rots[k] about its rest position J[k])."""
+    Rg = [None] * 16
+    pg = [None] * 16
+    Rg[0], pg[0] = rots[:, 0], J[:, 0]
+    for idx, par in _LEVELS:
+        Rp = torch.stack([Rg[p] for p in par], 1)  # [B,n,3,3]
+        pp = torch.stack([pg[p] for p in par], 1)
+        R = Rp @ rots[:, idx]
+        pos = pp + (Rp @ (J[:, idx] - J[:, par])[..., None])[..., 0]
+        for k, j in enumerate(idx):
+            Rg[j], pg[j] = R[:, k], pos[:, k]
+    return torch.stack(Rg, 1), torch.stack(pg, 1)
 
 
 def _chain(rots: torch.Tensor, J: torch.Tensor) -> torch.Tensor:
     """Global 4x4 transforms [B,16,4,4] of MANO's tree from local rotations [B,16,3,3] and rest joints [B,16,3]."""
+    R, p = _chain_rt(rots, J)
     B = rots.shape[0]
-    G = []
-    for k in range(16):
-        p = int(skeleton.PARENTS[k])
-        T = torch.zeros(B, 4, 4, dtype=rots.dtype, device=rots.device)
-        T[:, :3, :3] = rots[:, k]
-        T[:, :3, 3] = J[:, k] - (J[:, p] if p >= 0 else 0)
-        T[:, 3, 3] = 1
-        G.append(T if p < 0 else G[p] @ T)
-    return torch.stack(G, 1)
+    top = torch.cat([R, p[..., None]], -1)
+    bottom = torch.zeros(B, 16, 1, 4, dtype=rots.dtype, device=rots.device)
+    bottom[..., 3] = 1
+    return torch.cat([top, bottom], -2)
 
 
 class HandLayer(torch.nn.Module):
@@ -94,10 +119,9 @@ class OpenSkeleton(HandLayer):
         eye = torch.eye(3, dtype=theta.dtype, device=theta.device).expand(B, 1, 3, 3)
         rots = torch.cat([eye, rots], 1)
         J, tips = self.rest(beta)
-        G = _chain(rots, J)
-        joints = G[:, :, :3, 3]
-        tip_G = G[:, skeleton.TIP_PARENT]
-        tip_pos = (tip_G[:, :, :3, :3] @ (tips - J[:, skeleton.TIP_PARENT])[..., None])[..., 0] + tip_G[:, :, :3, 3]
+        Rg, joints = _chain_rt(rots, J)
+        tp = skeleton.TIP_PARENT
+        tip_pos = (Rg[:, tp] @ (tips - J[:, tp])[..., None])[..., 0] + joints[:, tp]
         kp = torch.cat([joints, tip_pos], 1)[:, skeleton.OPENPOSE_FROM_MANO]
         return kp @ R.transpose(1, 2) + t[:, None]
 
