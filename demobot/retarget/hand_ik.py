@@ -122,9 +122,13 @@ class FingertipIK:
                 J = np.concatenate(J) * w[:, None]
                 H = J.T @ J + (self.damping + self.smooth) * np.eye(model.nv)
                 v = -np.linalg.solve(H, J.T @ r + self.smooth * pin.difference(model, q_prev, q))
-                q = pin.integrate(model, q, v)
-                q[7:] = np.clip(q[7:], lo, hi)
-                if np.linalg.norm(v) < 1e-7:
+                q_new = pin.integrate(model, q, v)
+                q_new[7:] = np.clip(q_new[7:], lo, hi)
+                # converged when the step, or what the joint limits leave of it, vanishes: a joint held
+                # at its limit keeps v large while q no longer moves (a fixed point of the iteration)
+                moved = np.linalg.norm(pin.difference(model, q, q_new))
+                q = q_new
+                if np.linalg.norm(v) < 1e-7 or moved < 1e-7:
                     break
             res = (points(q) - target).reshape(-1) * w
             return q, float(res @ res)
