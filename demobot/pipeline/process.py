@@ -6,6 +6,7 @@ q_t -> keyframe segments. Wherever the demo has ground truth, every stage's erro
 """
 from __future__ import annotations
 
+import inspect
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -20,6 +21,7 @@ from demobot.hands.mano import build_mano_layer
 from demobot.objects import make_object
 from demobot.objects.refine_peg_hole import axis_error
 from demobot.objects.track import ObjectTrack
+from demobot.pipeline.grasp_report import grasp_report, held_frames
 from demobot.retarget.arm_dls import IKRobot
 from demobot.retarget.collision import collision_report
 
@@ -163,7 +165,7 @@ def process_demo(demo, task, scene, plugins: dict, cfg_align: dict, cfg_mano: di
     hands, ik_robots = [], []
     for r in scene.info.robots:
         with timer.stage("retargeting"):
-            hm = plugins["retargeter"].retarget(joints[r.hand.replace("allegro_", "")], r.hand)
+            hm = _retarget(plugins["retargeter"], joints[r.hand.replace("allegro_", "")], r, task, refined)
         names = {n: k for k, n in enumerate(hm.joint_names)}
         for k in range(r.n_arm, len(r.joint_names)):  # scene names are "<robot>/<urdf joint>"
             q[:, int(r.actuator_ids[k])] = hm.q[:, names[r.joint_names[k].split("/", 1)[1]]]
@@ -186,6 +188,8 @@ def process_demo(demo, task, scene, plugins: dict, cfg_align: dict, cfg_mano: di
     with timer.stage("segmentation"):
         segments = plugins["segmenter"].segment(q, {n: t.poses for n, t in refined.items()},
                                                 [(k.frame, k.label) for k in demo.keyframes])
+    held = held_frames(task, [(s.start, s.end) for s in segments], demo.num_frames)
+    report["grasp"] = grasp_report(scene, q, {n: t.poses for n, t in refined.items()}, task.hands, held)
     arrays = {"q": q, "reachable": reachable, **{f"object_{n}": t.poses for n, t in refined.items()},
               **{f"hand_joints_{s}": joints[s] for s in sides}}
     for r, hm in zip(scene.info.robots, hands):  # the retargeted hand as solved (for the report's figure)
@@ -204,3 +208,12 @@ def process_demo(demo, task, scene, plugins: dict, cfg_align: dict, cfg_mano: di
     meta = {"task": task.task_name, "fps": demo.fps, "joint_names": scene.info.actuator_joint_names(),
             "segments": seg_meta}
     return meta, arrays, report
+
+
+def _retarget(retargeter, joints3d, robot, task, objects):
+    """One hand; the objects it holds go along where the plug-in takes them (its contacts stay on them)."""
+    if "objects" not in inspect.signature(retargeter.retarget).parameters:
+        return retargeter.retarget(joints3d, robot.hand)
+    held = {o.name: (make_object(o.name, o.shape, **o.params).visual, objects[o.name].poses)
+            for o in task.objects if task.hands.get(o.name) == robot.name and o.name in objects}
+    return retargeter.retarget(joints3d, robot.hand, objects=held)

@@ -5,6 +5,8 @@ free-flyer base) minimises the weighted distances between robot keypoints and th
 human hand first scaled about its wrist to the robot's size: along the fingers and the palm normal
 by the ratio of wrist-to-middle-fingertip chain lengths (pose-invariant), across the palm by the
 ratio of the index-to-ring knuckle spans (Allegro's fingers are twice as far apart as a person's). Fingertips weigh most; the little finger has no Allegro counterpart.
+Where the person's fingertip rests on an object the hand holds, its target is that object's surface instead
+(``contact``, contact_anchors.py): scaling about the wrist would move it off the object.
 Each frame is solved from the previous solution (pulled towards it: smoothness) and from a Kabsch
 fit of the palm (wrist, knuckles, thumb base) to that frame, keeping the better; joint limits are
 enforced by clipping every step.
@@ -39,8 +41,11 @@ class HandMotion:
     q: np.ndarray  # [T,16] Allegro joints, URDF order
     joint_names: list
     base: np.ndarray  # [T,4,4] pose of the palm_link frame in the world
-    tip_err: np.ndarray  # [T,4] m, robot fingertip to scaled human fingertip (thumb, index, middle, ring)
+    tip_err: np.ndarray  # [T,4] m, robot fingertip to its target (thumb, index, middle, ring): the scaled
+    # human fingertip, or where the person touches an object, the contact anchor (contact_anchors.py)
     scale: float  # human -> robot size factor
+    contact_weight: np.ndarray | None = None  # [T,4] how much each tip target was moved onto an object (0 = scaled)
+    tips: np.ndarray | None = None  # [T,4,3] the robot fingertips as solved (world)
 
 
 def _skew(v):
@@ -59,9 +64,10 @@ def _kabsch(P, Q):
 @RETARGETER.register("fingertip_ik")
 class FingertipIK:
     def __init__(self, iters: int = 100, damping: float = 1e-4, smooth: float = 1e-3, scale: float | None = None,
-                 retry_above: float = 0.015):
+                 retry_above: float = 0.015, contact: dict | None = None):
         self.iters, self.damping, self.smooth, self.scale = iters, damping, smooth, scale
         self.retry_above = retry_above
+        self.contact = dict(contact) if contact else None  # contact_anchors.tip_anchors(near, far, offset)
 
     @staticmethod
     def _scaled(x: np.ndarray, idx, along: float, across: float) -> np.ndarray:
@@ -78,7 +84,9 @@ class FingertipIK:
         model = pin.buildModelFromXML(ET.tostring(load_urdf(hand), encoding="unicode"), pin.JointModelFreeFlyer())
         return pin, model
 
-    def retarget(self, joints3d, hand: str) -> HandMotion:
+    def retarget(self, joints3d, hand: str, objects: dict | None = None) -> HandMotion:
+        """``objects``: name -> (mesh, poses [T,4,4]) this hand may hold; with ``contact`` set, fingertips
+        the person rests on one of them are retargeted onto its surface (contact_anchors.py)."""
         pin, model = self._model(hand)
         data = model.createData()
         X = np.asarray(joints3d, dtype=float)  # [T,21,3] world
@@ -101,13 +109,20 @@ class FingertipIK:
         across = float(np.linalg.norm(rest[1] - rest[3]) / np.mean(np.linalg.norm(X[:, 5] - X[:, 13], axis=-1)))
         idx = [p[0] for p in _PAIRS]
         targets_all = np.stack([self._scaled(x, idx, scale, across) for x in X])  # [T,9,3]
+        contact_w = np.zeros((len(X), 4))
+        if self.contact and objects:
+            from demobot.retarget.contact_anchors import tip_anchors
+
+            human_tips = X[:, [_PAIRS[k][0] for k in range(_TIPS.start, _TIPS.stop)]]
+            contact_w, anchor = tip_anchors(human_tips, objects, **self.contact)
+            targets_all[:, _TIPS] += contact_w[..., None] * (anchor - targets_all[:, _TIPS])
         thumb = data.oMf[model.getFrameId(_THUMB_BASE[1])].translation
         human0 = np.concatenate([targets_all[0, :4], self._scaled(X[0], [_THUMB_BASE[0]], scale, across)])
         R0, t0 = _kabsch(np.concatenate([rest[:4], thumb[None]]), human0)
         q[:7] = pin.SE3ToXYZQUAT(pin.SE3(R0, t0))
         lo, hi = model.lowerPositionLimit[7:], model.upperPositionLimit[7:]
         rest_frame = np.concatenate([rest[:4], thumb[None]])
-        out_q, bases, errs = [], [], []
+        out_q, bases, errs, tips = [], [], [], []
         q_prev = q.copy()
 
         def solve(q, target, q_prev):
@@ -152,9 +167,10 @@ class FingertipIK:
                         q, cost = cand
                 P = points(q)
             errs.append(np.linalg.norm(P[_TIPS] - target[_TIPS], axis=-1))
+            tips.append(P[_TIPS])
             bases.append(pin.XYZQUATToSE3(q[:7]).homogeneous)
             out_q.append(q[7:].copy())
             q_prev = q.copy()
         names = [model.names[j] for j in range(2, model.njoints)]
         return HandMotion(q=np.array(out_q), joint_names=names, base=np.array(bases), tip_err=np.array(errs),
-                          scale=scale)
+                          scale=scale, contact_weight=contact_w, tips=np.array(tips))

@@ -1,7 +1,9 @@
 """Registries ``retargeter`` and ``arm_ik``.
 
 retargeter: ``retarget(joints3d, hand) -> HandMotion``: from MANO joints [T,21,3] (world frame) to robot
-hand joint angles [T,nh] and the floating base pose [T,4,4].
+hand joint angles [T,nh] and the floating base pose [T,4,4]. Optionally a keyword ``objects`` (name ->
+(mesh in the object frame, poses [T,4,4] world)): the objects this hand holds in the demo, which the
+pipeline then passes (``fingertip_ik`` keeps the person's fingertip contacts on them).
 arm_ik: ``solve(robot, base_poses, q_init) -> ArmMotion``: arm joint angles [T,na] that put the hand
 base at the given poses, with per-frame position/orientation residuals and a reachable mask.
 Optionally ``solve_scene(scene, robots, base_poses, q, q_init) -> [ArmMotion]``: every robot at once,
