@@ -18,6 +18,7 @@ for R) and reported. The result is returned in the world frame.
 """
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -145,3 +146,22 @@ def align_hand(track: HandTrack, layer: HandLayer, K: np.ndarray, T_world_cam: n
                         info={**track.info, "aligned": True})
     return AlignmentResult(track=out, joints3d=joints_world, interpolated=filled,
                            reprojection_px=float(err.median()) if err.numel() else float("nan"), iterations=iters)
+
+
+def align_hands(tracks: dict, layers: dict, K: np.ndarray, T_world_cam: np.ndarray, depths: dict | None = None,
+                **cfg) -> dict:
+    """:func:`align_hand` of every hand (``tracks``, ``layers``, ``depths``: side -> ...), each in its own
+    thread: the hands are independent, and torch releases the GIL in its kernels. Each thread runs its
+    kernels on one core (torch's intra-op threads would contend with the other hand's, and on a loaded
+    machine their barriers stall every small kernel)."""
+    depths = depths or {}
+
+    def one(side):
+        torch.set_num_threads(1)  # this worker thread only (OpenMP's thread count is per calling thread)
+        return align_hand(tracks[side], layers[side], K, T_world_cam, depth=depths.get(side), **cfg)
+
+    sides = list(tracks)
+    if len(sides) == 1:
+        return {sides[0]: align_hand(tracks[sides[0]], layers[sides[0]], K, T_world_cam, depth=depths.get(sides[0]), **cfg)}
+    with ThreadPoolExecutor(len(sides)) as pool:
+        return dict(zip(sides, pool.map(one, sides)))

@@ -16,7 +16,7 @@ import numpy as np
 import torch
 from scipy.spatial.transform import Rotation
 
-from demobot.hands.alignment import align_hand, depths_at_joints
+from demobot.hands.alignment import align_hands, depths_at_joints
 from demobot.hands.mano import build_mano_layer
 from demobot.objects import make_object
 from demobot.objects.refine_peg_hole import axis_error
@@ -102,13 +102,12 @@ def process_demo(demo, task, scene, plugins: dict, cfg_align: dict, cfg_mano: di
         raise ValueError(f"hand estimator found no {missing} hand in {demo.root}")
     aligned, joints = {}, {}
     f64 = dict(dtype=torch.float64)
-    with timer.stage("alignment"):  # the depth at the joints of all hands, each frame read once
+    with timer.stage("alignment"):  # the depth at the joints of all hands, each frame read once; the hands in parallel
         depths = (dict(zip(sides, depths_at_joints(demo, [tracks[s] for s in sides])))
                   if cfg_align.get("w_depth", 0) > 0 else dict.fromkeys(sides))
+        results = align_hands({s: tracks[s] for s in sides}, layers, K, T_wc, depths, **cfg_align)
     for s in sides:
-        tr = tracks[s]
-        with timer.stage("alignment"):
-            res = align_hand(tr, layers[s], K, T_wc, depth=depths[s], **cfg_align)
+        tr, res = tracks[s], results[s]
         aligned[s], joints[s] = res, res.joints3d
         entry = {"frames_without_hand": int((~tr.valid).sum()), "interpolated": int(res.interpolated.sum()),
                  "reprojection_px": res.reprojection_px}
