@@ -36,15 +36,35 @@ from demobot.objects.track import ObjectTrack
 log = logging.getLogger(__name__)
 
 
-def backproject(depth: np.ndarray, K: np.ndarray, stride: int = 2) -> tuple[np.ndarray, np.ndarray]:
-    """Camera-frame points [N,3] of valid pixels on a grid of ``stride``, and their (v, u) indices."""
-    v, u = np.mgrid[0:depth.shape[0]:stride, 0:depth.shape[1]:stride]
+def backproject(depth: np.ndarray, K: np.ndarray, stride: int = 2,
+                window: tuple[int, int, int, int] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Camera-frame points [N,3] of valid pixels on a grid of ``stride``, and their (v, u) indices.
+    ``window`` (v0, v1, u0, u1): only the grid's pixels with v0 <= v < v1, u0 <= u < u1 (same order)."""
+    v0, v1, u0, u1 = window if window is not None else (0, depth.shape[0], 0, depth.shape[1])
+    v0, u0 = -(-v0 // stride) * stride, -(-u0 // stride) * stride  # first grid row/column inside
+    v, u = np.mgrid[v0:v1:stride, u0:u1:stride]
     z = depth[v, u]
     ok = z > 0
     u, v, z = u[ok], v[ok], z[ok]
     x = (u - K[0, 2]) * z / K[0, 0]
     y = (v - K[1, 2]) * z / K[1, 1]
     return np.stack([x, y, z], 1), np.stack([v, u], 1)
+
+
+def sphere_window(spheres, K: np.ndarray, T_cw: np.ndarray, width: int, height: int) -> tuple[int, int, int, int]:
+    """(v0, v1, u0, u1): a pixel window holding the image of every sphere (world centre, radius); the
+    whole image if one reaches behind the camera. Conservative: the bounds of x/z and y/z over each
+    sphere's bounding box."""
+    v0, v1, u0, u1 = height, 0, width, 0
+    for c, r in spheres:
+        x, y, z = T_cw[:3, :3] @ c + T_cw[:3, 3]
+        if z - r <= 1e-3:
+            return 0, height, 0, width
+        us = [K[0, 0] * a / b + K[0, 2] for a in (x - r, x + r) for b in (z - r, z + r)]
+        vs = [K[1, 1] * a / b + K[1, 2] for a in (y - r, y + r) for b in (z - r, z + r)]
+        u0, u1 = min(u0, int(np.floor(min(us)))), max(u1, int(np.ceil(max(us))) + 1)
+        v0, v1 = min(v0, int(np.floor(min(vs)))), max(v1, int(np.ceil(max(vs))) + 1)
+    return max(v0, 0), min(v1, height), max(u0, 0), min(u1, width)
 
 
 def skin_mask(rgb: np.ndarray) -> np.ndarray:
@@ -155,13 +175,14 @@ class DepthICP:
                     guess[n] = H1 @ np.linalg.inv(H0) @ pose[n]
                 else:
                     guess[n] = pose[n] @ (np.linalg.inv(prev[n]) @ pose[n]) if valid_prev[n] else pose[n]
-            pc, vu = backproject(depth, K, self.stride)
+            spheres = [(guess[n][:3, :3] @ centroid[n] + guess[n][:3, 3], reach[n]) for n in names]
+            pc, vu = backproject(depth, K, self.stride, sphere_window(spheres, K, T_cw, *depth.shape[::-1]))
             pw_all = pc @ T_wc[:3, :3].T + T_wc[:3, 3]
             keep = pw_all[:, 2] > top + self.table_margin
             near_any = np.zeros(len(pw_all), bool)
-            for n in names:
-                c = guess[n][:3, :3] @ centroid[n] + guess[n][:3, 3]
-                near_any |= ((pw_all - c) ** 2).sum(1) < reach[n] ** 2
+            for c, r in spheres:
+                d = pw_all - c
+                near_any |= np.einsum("ij,ij->i", d, d) < r ** 2
             keep &= near_any
             pw_all, vu = pw_all[keep], vu[keep]
             above = np.ones(len(pw_all), bool)  # (the crop kept only points above the table)
