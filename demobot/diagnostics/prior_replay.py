@@ -1,0 +1,139 @@
+"""Why does the prior not do the task? Replay it open loop and measure where it breaks.
+
+    python -m demobot.diagnostics.prior_replay <processed dir> [hydra overrides, e.g. +task=sync]
+
+Three measurements, each about one link of the chain demo -> prior -> simulation:
+
+- ``palm_off_target_mm``: per 10-frame block, how far each robot's palm (forward kinematics of the
+  artifact's q) is from the palm pose the hand retargeting asked for. Non-zero where the arm IK gave
+  way, usually to keep the hand out of the table (``arm_ik=dls_collision``'s trade-off frames).
+- ``table_penetration_mm``: the deepest the retargeted hand would go into the table if the arm had
+  followed it exactly (the hand's colliders at the retargeted palm pose): the reason for the above.
+- ``replay``: the prior executed through the actuator on CPU MuJoCo, zero residual, demo indexed by
+  global time: the arms' tracking error and each object's highest lift above its start.
+"""
+from __future__ import annotations
+
+import json
+import re
+import sys
+
+import mujoco
+import numpy as np
+import torch
+
+from demobot.pipeline.artifact import load_processed
+
+
+def palm_off_target(scene, arrays: dict) -> dict:
+    """Robot -> [T] m: palm position (FK of the artifact's q) to the retargeted palm pose."""
+    m, info = scene.model, scene.info
+    d = mujoco.MjData(m)
+    out = {r.name: np.zeros(len(arrays["q"])) for r in info.robots}
+    for t, q in enumerate(arrays["q"]):
+        d.qpos[:] = info.home_qpos
+        d.qpos[info.actuator_qpos_adr] = q
+        mujoco.mj_kinematics(m, d)
+        for r in info.robots:
+            out[r.name][t] = np.linalg.norm(d.xpos[r.palm_body] - arrays[f"hand_base_{r.name}"][t, :3, 3])
+    return out
+
+
+def hand_table_penetration(scene, arrays: dict) -> dict:
+    """Robot -> [T] m: deepest penetration of the robot's hand colliders into static geoms (the table) with
+    the hand placed at its retargeted palm pose and joint angles (the arm left out)."""
+    m, info = scene.model, scene.info
+    d = mujoco.MjData(m)
+    out = {}
+    fromto = np.zeros(6)
+    static = [g for g in range(m.ngeom) if m.body_weldid[m.geom_bodyid[g]] == 0 and (m.geom_contype[g] or m.geom_conaffinity[g])]
+    for r in info.robots:
+        hand_bodies = _subtree(m, r.palm_body)
+        geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] in hand_bodies and (m.geom_contype[g] or m.geom_conaffinity[g])]
+        depth = np.zeros(len(arrays["q"]))
+        for t, q in enumerate(arrays["q"]):
+            d.qpos[:] = info.home_qpos
+            d.qpos[info.actuator_qpos_adr] = q
+            mujoco.mj_kinematics(m, d)
+            # move the hand rigidly from where the arm put it to where retargeting wanted it
+            T_have = _pose(d.xpos[r.palm_body], d.xmat[r.palm_body])
+            T_move = arrays[f"hand_base_{r.name}"][t] @ np.linalg.inv(T_have)
+            for g in geoms:
+                d.geom_xpos[g] = T_move[:3, :3] @ d.geom_xpos[g] + T_move[:3, 3]
+                d.geom_xmat[g] = (T_move[:3, :3] @ d.geom_xmat[g].reshape(3, 3)).ravel()
+            depth[t] = max(0.0, -min(mujoco.mj_geomDistance(m, d, g, s, 0.1, fromto) for g in geoms for s in static))
+        out[r.name] = depth
+    return out
+
+
+def replay(cfg, processed) -> dict:
+    from demobot.envs.build import make_env
+
+    env = make_env(cfg, 1, processed)
+    env.reset()
+    arm = torch.cat([torch.as_tensor(r.actuator_ids[:r.n_arm]) for r in env.sim.info.robots])
+    zero = torch.zeros(1, env.nu)
+    start = {o: float(env.reader.read().kp[o][0, :, 2].min()) for o in env.reader.objects}
+    lift = dict.fromkeys(start, 0.0)
+    err = []
+    for _ in range(int(env.prior.duration / env.dt)):
+        target, qd_des = env.targets_and_velocity(zero)
+        env.sim.step(env.cfg.decimation, env.c.actuator.control(target, qd_des))
+        rd = env.reader.read()
+        err.append(float((rd.q - target).abs()[0, arm].max()))
+        for o in lift:
+            lift[o] = max(lift[o], float(rd.kp[o][0, :, 2].min()) - start[o])
+    err = np.asarray(err)
+    return {"arm_tracking_err_rad": {"mean": round(float(err.mean()), 4), "p95": round(float(np.quantile(err, 0.95)), 4),
+                                     "max": round(float(err.max()), 4)},
+            "object_max_lift_m": {o: round(v, 4) for o, v in lift.items()}}
+
+
+def diagnose(cfg, processed) -> dict:
+    from demobot.components import build_components
+
+    comps = build_components(cfg, 1)
+    meta, arrays = load_processed(processed, task=comps.task.task_name)
+    scene = comps.scene
+    blocks = lambda x: np.round(1e3 * np.maximum.reduceat(x, np.arange(0, len(x), 10))).astype(int).tolist()  # noqa: E731
+    off, pen = palm_off_target(scene, arrays), hand_table_penetration(scene, arrays)
+    return {"frames": len(arrays["q"]), "segments": [(s["label"], s["start"], s["end"]) for s in meta["segments"]],
+            "palm_off_target_mm": {k: blocks(v) for k, v in off.items()},
+            "table_penetration_mm": {k: blocks(v) for k, v in pen.items()},
+            "replay": replay(cfg, processed)}
+
+
+def _pose(pos, xmat) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = np.asarray(xmat).reshape(3, 3), pos
+    return T
+
+
+def _subtree(m, root: int) -> set:
+    out = {root}
+    for b in range(root + 1, m.nbody):
+        if m.body_parentid[b] in out:
+            out.add(b)
+    return out
+
+
+def main(argv=None) -> None:
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv:
+        sys.exit(__doc__)
+    from hydra import compose, initialize_config_dir
+
+    from demobot import plugin_loader
+    from demobot.app import CONF_DIR
+
+    plugin_loader.load_builtin()
+    overrides = argv[1:] or ["+task=sync"]
+    with initialize_config_dir(CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=["sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0", "curriculum=[]",
+                                           "ablation=no_segment", *overrides])
+    text = json.dumps(diagnose(cfg, argv[0]), indent=1)
+    print(re.sub(r"\[\s+([^\[\]{}]*?)\s+\]", lambda mt: "[" + re.sub(r"\s+", " ", mt.group(1)) + "]", text))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,38 @@
+"""The prior diagnostics on the short sync demo's artifact: FK consistency, a known penetration, the replay."""
+import numpy as np
+
+from demobot.diagnostics.prior_replay import diagnose, hand_table_penetration, palm_off_target
+from demobot.pipeline.artifact import load_processed
+from tests.conftest import compose_config
+
+
+def test_palm_is_on_target_where_the_arm_ik_reached_it(sync_processed, sync_scene):
+    _, arrays = load_processed(sync_processed, task="sync")
+    off = palm_off_target(sync_scene, arrays)
+    for name, d in off.items():
+        assert d.shape == (len(arrays["q"]),)
+        assert d[arrays["reachable"]].max() < 1e-3, (name, d[arrays["reachable"]].max())
+
+
+def test_a_hand_put_under_the_table_top_is_measured_that_deep(sync_processed, sync_scene):
+    _, arrays = load_processed(sync_processed, task="sync")
+    arrays = {k: v[:2].copy() for k, v in arrays.items() if k in ("q", "hand_base_left", "hand_base_right")}
+    free = hand_table_penetration(sync_scene, arrays)
+    assert all(d.max() < 0.01 for d in free.values()), free  # frame 0: hands high above the table
+    # the left hand 0.2 m lower than the lowest its colliders were: at least 0.2 m minus its clearance down
+    low = {**arrays, "hand_base_left": arrays["hand_base_left"].copy()}
+    clear = arrays["hand_base_left"][0, 2, 3] - sync_scene.info.table_top
+    low["hand_base_left"][:, 2, 3] -= clear + 0.05  # the palm frame 5 cm below the table top
+    deep = hand_table_penetration(sync_scene, low)
+    assert deep["left"].min() >= 0.05 - 1e-6 and np.allclose(deep["right"], free["right"])
+
+
+def test_diagnose_reports_every_part(sync_processed):
+    cfg = compose_config("+task=sync", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0", "curriculum=[]",
+                         "ablation=no_segment")
+    rep = diagnose(cfg, sync_processed)
+    n_blocks = -(-rep["frames"] // 10)
+    for key in ("palm_off_target_mm", "table_penetration_mm"):
+        assert set(rep[key]) == {"left", "right"} and all(len(v) == n_blocks for v in rep[key].values())
+    assert 0 < rep["replay"]["arm_tracking_err_rad"]["mean"] < 0.1
+    assert set(rep["replay"]["object_max_lift_m"]) == {"base", "peg"}
