@@ -114,3 +114,26 @@ def test_standalone_eval_loads_a_named_run_and_refuses_to_guess(processed):
                          cwd=ROOT, capture_output=True, text=True)
     assert bad.returncode != 0 and "eval.checkpoint=auto: no checkpoint" in bad.stderr
     assert not (tmp / "eval_none" / "eval.json").exists()
+
+
+@pytest.mark.parametrize("task", ["async", "single_one_step", "single_multi_step"])
+def test_every_other_task_demo_and_process_end_to_end(tmp_path, task):
+    """Stage demo then stage process on a tiny demo of each remaining task: an artifact with one segment
+    per sub-goal and the measured report (the sync task is covered above)."""
+    common = [sys.executable, "-m", "demobot", f"+task={task}", TINY_DEMO, f"demo.dir={tmp_path}/demo"]
+    for extra in (["stage=demo", f"hydra.run.dir={tmp_path}/run_demo"],
+                  ["stage=process", f"process.demo_dir={tmp_path}/demo", f"process.out_dir={tmp_path}/processed",
+                   f"hydra.run.dir={tmp_path}/run_process"]):
+        p = subprocess.run(common + extra, cwd=ROOT, capture_output=True, text=True)
+        assert p.returncode == 0, p.stderr[-3000:]
+    summary = json.loads((tmp_path / "run_process" / "summary.json").read_text())
+    meta, arrays = load_processed(summary["artifact"], task=task)
+    from tests.conftest import task_config
+
+    spec = task_config(task)
+    assert [s["label"] for s in meta["segments"]] == [s["label"] for s in spec["segments"]]
+    assert np.isfinite(arrays["q"]).all()
+    rep = summary["report"]
+    assert set(rep["robots"]) == {r["name"] for r in spec["robots"]}
+    assert all(r["ik_pos_err_mm_reachable"] < 1.0 for r in rep["robots"].values())
+    assert set(rep["grasp"]) == {f"{o['hand']}/{o['name']}" for o in spec["objects"] if o.get("hand")}
