@@ -215,4 +215,4 @@ def _retarget(retargeter, joints3d, robot, task, objects):
         return retargeter.retarget(joints3d, robot.hand)
     held = {o.name: (make_object(o.name, o.shape, **o.params).visual, objects[o.name].poses)
             for o in task.objects if task.hands.get(o.name) == robot.name and o.name in objects}
-    return retargeter.retarget(joints3d, robot.hand, objects=held)
+    return retargeter.retarget(joints3d, robot.hand, objects=held, floor=task.table_height)

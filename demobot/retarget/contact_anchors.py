@@ -17,11 +17,13 @@ from scipy.spatial import cKDTree
 
 
 def tip_anchors(tips: np.ndarray, objects: dict, near: float = 0.015, far: float = 0.035,
-                offset: float = 0.010) -> tuple[np.ndarray, np.ndarray]:
+                offset: float = 0.010, floor: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(weights [T, F] in [0, 1], anchor points [T, F, 3] world) for human fingertips ``tips`` [T, F, 3].
 
     ``objects``: name -> (trimesh.Trimesh in the object frame, poses [T, 4, 4] object -> world). Each tip
-    anchors to its nearest object.
+    anchors to its nearest object. ``floor``: the table top's height; anchors are kept ``offset`` above it
+    (a fingertip by the bottom edge of an object on the table is nearest its bottom face, whose anchor
+    would lie under the table).
     """
     if not 0 <= near < far:
         raise ValueError(f"contact anchors: need 0 <= near < far, got near={near}, far={far}")
@@ -41,6 +43,8 @@ def tip_anchors(tips: np.ndarray, objects: dict, near: float = 0.015, far: float
         take = dist < best
         best = np.where(take, dist, best)
         anchor = np.where(take[..., None], world, anchor)
+    if floor is not None:
+        anchor[..., 2] = np.maximum(anchor[..., 2], floor + offset)
     weight = np.clip((far - best) / (far - near), 0.0, 1.0)
     return weight, anchor
 

@@ -84,9 +84,10 @@ class FingertipIK:
         model = pin.buildModelFromXML(ET.tostring(load_urdf(hand), encoding="unicode"), pin.JointModelFreeFlyer())
         return pin, model
 
-    def retarget(self, joints3d, hand: str, objects: dict | None = None) -> HandMotion:
+    def retarget(self, joints3d, hand: str, objects: dict | None = None, floor: float | None = None) -> HandMotion:
         """``objects``: name -> (mesh, poses [T,4,4]) this hand may hold; with ``contact`` set, fingertips
-        the person rests on one of them are retargeted onto its surface (contact_anchors.py)."""
+        the person rests on one of them are retargeted onto its surface (contact_anchors.py), kept above
+        the table top ``floor``."""
         pin, model = self._model(hand)
         data = model.createData()
         X = np.asarray(joints3d, dtype=float)  # [T,21,3] world
@@ -114,8 +115,11 @@ class FingertipIK:
             from demobot.retarget.contact_anchors import tip_anchors
 
             human_tips = X[:, [_PAIRS[k][0] for k in range(_TIPS.start, _TIPS.stop)]]
-            contact_w, anchor = tip_anchors(human_tips, objects, **self.contact)
+            contact_w, anchor = tip_anchors(human_tips, objects, floor=floor, **self.contact)
             targets_all[:, _TIPS] += contact_w[..., None] * (anchor - targets_all[:, _TIPS])
+        if floor is not None:  # a scaled fingertip (Allegro's ring sits far out) must not be asked into the table
+            lift = self.contact["offset"] if self.contact else 0.0
+            targets_all[:, _TIPS, 2] = np.maximum(targets_all[:, _TIPS, 2], floor + lift)
         thumb = data.oMf[model.getFrameId(_THUMB_BASE[1])].translation
         human0 = np.concatenate([targets_all[0, :4], self._scaled(X[0], [_THUMB_BASE[0]], scale, across)])
         R0, t0 = _kabsch(np.concatenate([rest[:4], thumb[None]]), human0)

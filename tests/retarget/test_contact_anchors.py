@@ -45,3 +45,21 @@ def test_the_robot_keeps_the_persons_fingertip_contacts(sync_demo, sync_task, si
     assert np.median(d_on[touching]) < 0.5 * np.median(d_off[touching]), (np.median(d_on[touching]),
                                                                            np.median(d_off[touching]))
     assert (on.contact_weight == 0).any(0).all()  # free-space frames keep the scaled targets
+
+
+def test_no_fingertip_target_below_the_table(sync_demo, sync_task):
+    """Anchors by an object's bottom edge, and Allegro's far-out scaled ring finger, stay above the floor."""
+    cube = trimesh.creation.box((0.1, 0.1, 0.1))
+    pose = np.eye(4)[None]
+    pose[0, 2, 3] = 0.05  # resting on a floor at z = 0
+    w, anchor = tip_anchors(np.array([[[0.0, 0.0, -0.005]]]), {"cube": (cube, pose)}, offset=0.01, floor=0.0)
+    assert w[0, 0] == 1.0 and anchor[0, 0, 2] >= 0.01 - 1e-9  # nearest the bottom face, yet 1 cm above the floor
+    gt = sync_demo.ground_truth()
+    X = gt["left_joints3d"]
+    free = FingertipIK().retarget(X, "allegro_left")
+    floor = float(free.tips[..., 2].min()) + 0.03  # 3 cm above the lowest the robot's fingertips went
+    held = FingertipIK(contact={"near": 0.015, "far": 0.035, "offset": 0.01}).retarget(X, "allegro_left", floor=floor)
+    # the targets are clamped to floor + 1 cm (4 cm above the lowest tip); the hand, whose palm follows the
+    # person's wrist, gets the lowest fingertip 1.7 cm of the way up (measured), the rest is tip error
+    low_free, low_held = float(free.tips[..., 2].min()), float(held.tips[..., 2].min())
+    assert low_held > low_free + 0.01, (low_free, low_held)
