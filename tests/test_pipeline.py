@@ -50,7 +50,7 @@ def test_report_measures_every_stage_against_ground_truth(processed):
     axis = rep["peg_hole_axis"]
     assert axis["after_refinement"]["angle_deg"] < axis["before_refinement"]["angle_deg"]
     for r in rep["robots"].values():
-        assert all(e < 10 for e in r["retarget_tip_err_mm"][1:])  # index, middle, ring
+        assert all(e < 10 for e in r["retarget_tip_err_mm"])  # thumb, index, middle, ring (thumb 6-8 mm measured)
         assert r["ik_pos_err_mm_reachable"] < 1.0 and r["ik_unreachable_frames"] < 0.2 * rep["num_frames"]
     assert set(rep["time_s"]) >= {"alignment", "object_estimation", "retargeting", "arm_ik", "total"}
 
