@@ -53,6 +53,10 @@ def main() -> None:
         t0 = time.perf_counter()
         if args.demo_dir and (Path(args.demo_dir) / "demo.json").exists():
             demo = open_demo(Path(args.demo_dir))
+            seconds = (demo.num_frames - 1) / demo.fps
+            if demo.task != task.task_name or abs(seconds - args.seconds) > 0.5 / demo.fps + 0.05:
+                sys.exit(f"--demo-dir {args.demo_dir}: holds a {seconds:.1f}-s demo of task '{demo.task}', not the "
+                         f"{args.seconds:g}-s '{args.task}' demo asked for; use another folder or matching options")
         else:
             demo_path = Path(args.demo_dir) if args.demo_dir else Path(tmp) / "demo"
             demo = open_demo(generate_demo(task, demo_path, demo_cfg, progress=False))
