@@ -2,9 +2,11 @@
 # inserts the handle into it. 11 sub-goals; entering the right arm's phase is the "switch phase".
 name: assembly
 task_name: async
+# The arm bases are 0.9 m apart (sync: 0.6): the two arms share the workspace between the objects, and at
+# 0.6 m the arm IK gave up to 170 mm of palm error there to keep them apart (docs/results/learning_log.md).
 robots:
-  - {name: left, arm: panda, hand: allegro_left, base_pos: [-0.55, 0.30, 0.0], base_yaw: 0.0}
-  - {name: right, arm: panda, hand: allegro_right, base_pos: [-0.55, -0.30, 0.0], base_yaw: 0.0}
+  - {name: left, arm: panda, hand: allegro_left, base_pos: [-0.55, 0.45, 0.0], base_yaw: 0.0}
+  - {name: right, arm: panda, hand: allegro_right, base_pos: [-0.55, -0.45, 0.0], base_yaw: 0.0}
 objects:
   - {name: base, shape: base_with_hole, hand: left, pos: [0.05, 0.20], yaw: 0.0,
      params: {size: [0.08, 0.08, 0.05], peg_radius: 0.012, clearance: 0.001, hole_depth: 0.04}}
@@ -31,7 +33,9 @@ demo:
   lift_height: 0.10
   hand_start: {left: [-0.12, 0.28, 1.00], right: [-0.12, -0.28, 1.00]}
   grasps:
-    base: {fingers: [1, 0, 0], palm: [0, 0, -1], point: [0.0, 0.0, 0.04]}
+    # pitched 30 deg down: Allegro's fingers run along the Panda flange, so with level fingers the wrist
+    # sits at the palm's height, in the table for a 5-cm block
+    base: {fingers: [0.87, 0, -0.5], palm: [-0.5, 0, -0.87], point: [0.0, 0.0, 0.04]}
     handle: {fingers: [1, 0, 0], palm: [0, 0, -1], point: [0.0, 0.0, 0.095]}
   goals:
     carry_base: {base: {pos: [0.05, 0.10, 0.90]}}
