@@ -91,15 +91,7 @@ def demo_reach_distances(scene, prior: MotionPrior, pairs) -> torch.Tensor:
     out = torch.zeros(prior.num_segments, len(pairs))
     for i in range(prior.num_segments):
         f = int(prior.seg_end[i])
-        d.qpos[:] = info.home_qpos
-        d.qpos[info.actuator_qpos_adr] = prior.q[f].double().cpu().numpy()
-        for name, T in poses.items():
-            o = objects[name]
-            if o.qpos_adr is not None:
-                d.qpos[o.qpos_adr:o.qpos_adr + 3] = T[f, :3, 3]
-                quat = np.zeros(4)
-                mujoco.mju_mat2Quat(quat, T[f, :3, :3].ravel())
-                d.qpos[o.qpos_adr + 3:o.qpos_adr + 7] = quat
+        d.qpos[:] = info.posture_qpos(prior.q[f].double().cpu().numpy(), {n: T[f] for n, T in poses.items()})
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         for p, (r, obj) in enumerate(pairs):

@@ -49,15 +49,7 @@ def grasp_report(scene, q: np.ndarray, object_poses: dict, hands: dict, held: di
     fromto = np.zeros(6)
     frames = sorted(set(np.flatnonzero(np.any([held[o] for _, o in pairs], 0)))) if pairs else []
     for t in frames:
-        d.qpos[:] = info.home_qpos
-        d.qpos[info.actuator_qpos_adr] = q[t]
-        for n, T in object_poses.items():
-            o = objects[n]
-            if o.qpos_adr is not None:
-                d.qpos[o.qpos_adr:o.qpos_adr + 3] = T[t, :3, 3]
-                quat = np.zeros(4)
-                mujoco.mju_mat2Quat(quat, np.ascontiguousarray(T[t, :3, :3], dtype=np.float64).ravel())
-                d.qpos[o.qpos_adr + 3:o.qpos_adr + 7] = quat
+        d.qpos[:] = info.posture_qpos(q[t], {n: T[t] for n, T in object_poses.items()})
         mujoco.mj_kinematics(m, d)
         for rob, obj in pairs:
             if held[obj][t]:

@@ -57,9 +57,7 @@ class SceneCollider:
 
     def set_posture(self, q_actuators) -> None:
         """Every joint but the arms' (the hands' retargeted angles of this frame), in actuator order."""
-        self.d.qpos[:] = self.info.home_qpos
-        if q_actuators is not None:
-            self.d.qpos[self.info.actuator_qpos_adr] = q_actuators
+        self.d.qpos[:] = self.info.posture_qpos(q_actuators)
 
     def query(self, q_arms, jacobian: bool = True) -> Contacts:
         """Pairs closer than ``activation`` with the arms at ``q_arms`` (one vector per robot)."""

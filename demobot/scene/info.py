@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import mujoco
 import numpy as np
 
 
@@ -73,3 +74,19 @@ class SceneInfo:
             if o.name == name:
                 return o
         raise KeyError(f"no object '{name}' in scene: {[o.name for o in self.objects]}")
+
+    def posture_qpos(self, q_actuators=None, object_poses: dict | None = None) -> np.ndarray:
+        """[nq] one kinematic frame of a trajectory: the home posture with the actuated joints at
+        ``q_actuators`` (actuator order) and each free object at its pose in ``object_poses`` (name -> 4x4)."""
+        qpos = self.home_qpos.copy()
+        if q_actuators is not None:
+            qpos[self.actuator_qpos_adr] = q_actuators
+        for name, T in (object_poses or {}).items():
+            o = self.object(name)
+            if o.qpos_adr is not None:
+                T = np.asarray(T, dtype=np.float64)
+                qpos[o.qpos_adr:o.qpos_adr + 3] = T[:3, 3]
+                quat = np.zeros(4)
+                mujoco.mju_mat2Quat(quat, np.ascontiguousarray(T[:3, :3]).ravel())
+                qpos[o.qpos_adr + 3:o.qpos_adr + 7] = quat
+        return qpos
