@@ -31,8 +31,7 @@ def palm_off_target(scene, arrays: dict) -> dict:
     d = mujoco.MjData(m)
     out = {r.name: np.zeros(len(arrays["q"])) for r in info.robots}
     for t, q in enumerate(arrays["q"]):
-        d.qpos[:] = info.home_qpos
-        d.qpos[info.actuator_qpos_adr] = q
+        d.qpos[:] = info.posture_qpos(q)
         mujoco.mj_kinematics(m, d)
         for r in info.robots:
             out[r.name][t] = np.linalg.norm(d.xpos[r.palm_body] - arrays[f"hand_base_{r.name}"][t, :3, 3])
@@ -52,8 +51,7 @@ def hand_table_penetration(scene, arrays: dict) -> dict:
         geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] in hand_bodies and (m.geom_contype[g] or m.geom_conaffinity[g])]
         depth = np.zeros(len(arrays["q"]))
         for t, q in enumerate(arrays["q"]):
-            d.qpos[:] = info.home_qpos
-            d.qpos[info.actuator_qpos_adr] = q
+            d.qpos[:] = info.posture_qpos(q)
             mujoco.mj_kinematics(m, d)
             # move the hand rigidly from where the arm put it to where retargeting wanted it
             T_have = _pose(d.xpos[r.palm_body], d.xmat[r.palm_body])
@@ -66,10 +64,9 @@ def hand_table_penetration(scene, arrays: dict) -> dict:
     return out
 
 
-def replay(cfg, processed) -> dict:
-    from demobot.envs.build import make_env
-
-    env = make_env(cfg, 1, processed)
+def replay(env) -> dict:
+    """The prior through ``env``'s actuator and simulator (world 0), zero residual; the env should index the
+    demo by global time (``ablation=no_segment``) with the curricula off, as :func:`main` composes it."""
     env.reset()
     arm = torch.cat([torch.as_tensor(r.actuator_ids[:r.n_arm]) for r in env.sim.info.robots])
     zero = torch.zeros(1, env.nu)
@@ -90,17 +87,17 @@ def replay(cfg, processed) -> dict:
 
 
 def diagnose(cfg, processed) -> dict:
-    from demobot.components import build_components
+    from demobot.envs.build import make_env
 
-    comps = build_components(cfg, 1)
-    meta, arrays = load_processed(processed, task=comps.task.task_name)
-    scene = comps.scene
+    env = make_env(cfg, 1, processed)  # one scene for the kinematic checks and the replay
+    meta, arrays = load_processed(processed, task=env.task.task_name)
+    scene = env.c.scene
     blocks = lambda x: np.round(1e3 * np.maximum.reduceat(x, np.arange(0, len(x), 10))).astype(int).tolist()  # noqa: E731
     off, pen = palm_off_target(scene, arrays), hand_table_penetration(scene, arrays)
     return {"frames": len(arrays["q"]), "segments": [(s["label"], s["start"], s["end"]) for s in meta["segments"]],
             "palm_off_target_mm": {k: blocks(v) for k, v in off.items()},
             "table_penetration_mm": {k: blocks(v) for k, v in pen.items()},
-            "replay": replay(cfg, processed)}
+            "replay": replay(env)}
 
 
 def _pose(pos, xmat) -> np.ndarray:
