@@ -13,6 +13,7 @@ from demobot.errors import DemoBotError
 from demobot.objects.foundationpose_import import FoundationPoseImport
 from demobot.objects.icp import DepthICP, backproject
 from demobot.objects.masks import iou, load_sam_track_masks, silhouette
+from tests.objects.test_estimators import _errors
 
 IDS = {"base": 1, "peg": 2}
 PALETTE = [0, 0, 0, 128, 0, 0, 0, 128, 0, 128, 128, 0] + [0] * (768 - 12)
@@ -54,12 +55,6 @@ def masked_demo(sync_demo, tmp_path_factory):
     for i in range(sync_demo.num_frames):
         save_palette_png(root / "sam_track" / f"{i:05d}.png", id_image(sync_demo, i, gt, trees))
     return open_demo(root)
-
-
-def _errors(demo, tracks):
-    gt = demo.ground_truth()
-    T_wc = demo.camera.T_world_cam
-    return {n: np.linalg.norm((T_wc @ t.poses)[:, :3, 3] - gt[f"object_{n}"][:, :3, 3], axis=1) for n, t in tracks.items()}
 
 
 def _context(demo):
