@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The sync ablation sweep (issue 5) on one GPU: every ablation x SEEDS trained at once as separate
+# processes (one GPU time-shared; a single process of a few thousand worlds leaves most of an H100 idle
+# between kernel launches), then each evaluated; prior_only is evaluated per seed (it does not train).
+# Runs ON the GPU machine from the project root, after shared/device/README.md's two staging runs
+# (.whl/s2/install.sh). Carried in: .bench/train_sync_scene.pkl, .bench/processed_sync/, .whl/s3 (tqdm).
+# Each phase fits one 10-minute command; PHASE=2 resumes every job of PHASE=1 on the same warm machine.
+# Results: $OUT/sweep_phase$PHASE.tgz (metrics.csv, train_summary.json, eval.json per job, no checkpoints),
+# readable by `python -m demobot.report <unpacked folder>` (layout <sweep>/sync/<ablation>/seed<N>/).
+set -uo pipefail
+export PYTHONPATH=/tmp/site:$PWD PYTHONUNBUFFERED=1
+SIM=${SIM:-mujoco_warp}; DEVICE=${DEVICE:-cuda}
+PHASE=${PHASE:-1}; N=${N:-1024}; TRAIN_S=${TRAIN_S:-300}; EPISODES=${EPISODES:-256}
+SEEDS=${SEEDS:-"0 1 2"}
+ABLATIONS=${ABLATIONS:-"none no_prior no_clip no_pregrasp no_segment no_reset rl_only"}
+S=/tmp/sweep
+mkdir -p "$S" "${OUT:-/tmp/out}"
+pack() { tar czf "${OUT:-/tmp/out}/sweep_phase$PHASE.tgz" -C "$S" --exclude='*.pt' --exclude='policy' . ; }
+common=(+task=sync sim=$SIM device=$DEVICE scene_file=.bench/train_sync_scene.pkl train.processed=.bench/processed_sync
+        hydra.output_subdir=null eval.video=false eval.episodes="$EPISODES")
+if [ "$PHASE" = 1 ]; then
+  python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl
+  nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$S/card.txt"
+  git log -1 --format='%H %cd' > "$S/commit.txt" 2>/dev/null || true
+  # one process first: it compiles the Warp kernels into ~/.cache/warp, which every later job then loads
+  for s in $SEEDS; do
+    python3 -m demobot "${common[@]}" stage=eval ablation=prior_only seed=$s hydra.run.dir="$S/sync/prior_only/seed$s" \
+      > "$S/prior_only_seed$s.log" 2>&1
+    tail -2 "$S/prior_only_seed$s.log"
+  done
+  pack
+fi
+t0=$(date +%s)
+for a in $ABLATIONS; do
+  for s in $SEEDS; do
+    d="$S/sync/$a/seed$s"
+    resume=null; [ "$PHASE" != 1 ] && [ -d "$d/checkpoints" ] && resume="$d"
+    python3 -m demobot "${common[@]}" stage=train ablation=$a seed=$s train.num_envs="$N" train.iterations=1000000 \
+      train.time_limit_s="$TRAIN_S" train.checkpoint_every=10 train.keep_checkpoints=1 train.export=false \
+      train.resume="$resume" hydra.run.dir="$d" > "$S/train_${a}_seed${s}_phase$PHASE.log" 2>&1 &
+  done
+done
+wait
+echo "trained $(echo $ABLATIONS | wc -w) ablations x $(echo $SEEDS | wc -w) seeds in $(( $(date +%s) - t0 )) s"
+pack
+for a in $ABLATIONS; do
+  for s in $SEEDS; do
+    d="$S/sync/$a/seed$s"
+    ck=$(ls "$d"/checkpoints/*.pt 2>/dev/null | tail -1)
+    [ -n "$ck" ] || { echo "no checkpoint in $d"; continue; }
+    python3 -m demobot "${common[@]}" stage=eval ablation=$a seed=$s eval.checkpoint="$ck" hydra.run.dir="$d" \
+      > "$S/eval_${a}_seed${s}_phase$PHASE.log" 2>&1 &
+  done
+done
+wait
+pack
+grep -H "subgoals_reached_mean" "$S"/sync/*/seed*/eval.json 2>/dev/null
+ls "$S"/sync/*/*
