@@ -78,7 +78,8 @@ def build_components(cfg, num_worlds: int, reset_cfg: dict | None = None) -> Com
     device = resolve_device(cfg.get("device", "auto"))
     sim_cfg = {**as_dict(cfg.sim), "num_worlds": num_worlds}
     sim = build_sim(sim_cfg, scene, device=device)
-    gen = torch.Generator().manual_seed(int(cfg.seed))
+    # on the simulator's device: a draw there needs no host-to-device copy (demobot/utils/rng.py)
+    gen = torch.Generator(device=sim.device).manual_seed(int(cfg.seed))
     actuator = ACTUATOR.build(as_dict(cfg.actuator), info=scene.info, num_worlds=num_worlds,
                               device=str(sim.device), generator=gen)
     reset = RESET.build(reset_cfg or as_dict(cfg.reset), num_worlds=num_worlds, num_segments=max(1, task.sub_goals),

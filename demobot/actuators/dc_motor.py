@@ -18,6 +18,8 @@ import torch
 
 from demobot.actuators.base import Actuator
 from demobot.actuators.registry import ACTUATOR
+from demobot.utils.rng import rand
+from demobot.utils.worlds import world_mask
 
 
 @ACTUATOR.register("dc_motor")
@@ -32,13 +34,13 @@ class DCMotor(Actuator):
         self.resample()
 
     def resample(self, world_ids=None):
-        ids = slice(None) if world_ids is None else torch.as_tensor(world_ids, device=self.device)
-        n = self.num_worlds if world_ids is None else int(ids.numel() if ids.dtype != torch.bool else ids.sum())
-        if isinstance(ids, torch.Tensor) and ids.dtype == torch.bool:
-            ids = ids.nonzero().squeeze(1)
+        """New per-episode parameters where the mask (or index list) says; all worlds for None.
+
+        Drawn for every world and written through a mask: no index list, so nothing waits for the device."""
+        mask = None if world_ids is None else world_mask(world_ids, self.num_worlds, self.device)[:, None]
         for k, (lo, hi) in self.ranges.items():
-            u = torch.rand(n, len(self.kp), generator=self.generator, device="cpu").to(self.device)
-            self.params[k][ids] = lo + (hi - lo) * u
+            value = lo + (hi - lo) * rand(self.num_worlds, len(self.kp), generator=self.generator, device=self.device)
+            self.params[k] = value if mask is None else torch.where(mask, value, self.params[k])
 
     def torque(self, q, qd, q_des, qd_des=None):
         p = self.params
@@ -56,3 +58,4 @@ class DCMotor(Actuator):
     def load_state_dict(self, state):
         for k, v in state.items():
             self.params[k].copy_(v)
+

@@ -156,6 +156,27 @@ class ResidualEnv(EnvBase):
         self.reset_worlds(mask)
         return self._reset_output()
 
+    def maybe_reset(self, tensordict: TensorDict) -> TensorDict:
+        """Reset the worlds that are done (``step_and_maybe_reset``'s second half), by mask.
+
+        TorchRL's own version asks ``any(done)`` on the host every step and then resets through
+        ``_reset``; :meth:`reset_where` does the same work for every world with masks, so on the GPU
+        nothing waits for the device. On the CPU that test costs nothing and saves a forward of every
+        world on steps where none is done."""
+        done = tensordict.get("done").reshape(self.n)
+        if self.device.type == "cpu" and not bool(done.any()):
+            return tensordict
+        return self.reset_where(tensordict, done)
+
+    def reset_where(self, tensordict: TensorDict, done: torch.Tensor) -> TensorDict:
+        """Reset the worlds of ``done`` [N] and put their first observation and cleared flags in ``tensordict``."""
+        self.reset_worlds(done)
+        d1 = done.unsqueeze(1)
+        tensordict.set("observation", torch.where(d1, self.observe(), tensordict.get("observation")))
+        for k in ("done", "terminated", "truncated"):
+            tensordict.set(k, tensordict.get(k) & ~d1)
+        return tensordict
+
     def _reset_output(self) -> TensorDict:
         false = torch.zeros(self.n, 1, dtype=torch.bool, device=self.device)
         return TensorDict({"observation": self.observe(), "done": false, "terminated": false.clone(),
@@ -163,17 +184,16 @@ class ResidualEnv(EnvBase):
 
     def reset_worlds(self, mask: torch.Tensor) -> None:
         """Reset the masked worlds through the reset plug-in: failures may restart from a stored state."""
-        start = torch.zeros(self.n, dtype=torch.long, device=self.device)
-        ids = mask.nonzero().squeeze(1)
-        if ids.numel():  # one call: a success (failed segment -1) has no predecessor to restart from
-            failed = torch.where(self.success[ids], -1, self.seg[ids])
-            start[ids] = self.c.reset.reset(self.sim, ids, failed_segment=failed).to(self.device)
+        # masks throughout, no index lists: nothing here waits for the device (one CUDA graph on the GPU).
+        # A success (failed segment -1) has no predecessor to restart from.
+        failed = torch.where(self.success, -1, self.seg)
+        start = self.c.reset.reset(self.sim, mask, failed_segment=failed).to(self.device)
         self.c.actuator.resample(mask)
         self.seg = torch.where(mask, start, self.seg)
         self.start_seg = torch.where(mask, start, self.start_seg)
         zero = torch.zeros((), device=self.device)
         self.seg_t = torch.where(mask, zero, self.seg_t)
-        self.first_hit[mask] = -1.0
+        self.first_hit = torch.where(mask.unsqueeze(1), -1.0, self.first_hit)
         self.ep_return = torch.where(mask, zero, self.ep_return)
         self.ep_len = torch.where(mask, 0, self.ep_len)
         self.success = self.success & ~mask
@@ -205,12 +225,10 @@ class ResidualEnv(EnvBase):
         last = seg == self.prior.num_segments - 1
         success = done_seg & last & ~fault
         advance = done_seg & ~last & ~fault
-        if advance.any():
-            ids = advance.nonzero().squeeze(1)
-            self.c.reset.record_success(self.sim, ids, seg[ids])
+        self.c.reset.record_success(self.sim, advance, seg)  # masked: no test of advance.any() on the host
         self.seg = torch.where(advance, seg + 1, seg)
         self.seg_t = torch.where(advance, torch.zeros((), device=self.device), self.seg_t)
-        self.first_hit[advance] = -1.0
+        self.first_hit = torch.where(advance.unsqueeze(1), -1.0, self.first_hit)
         kp_low = torch.stack([rd.kp[o][..., 2].min(-1).values for o in self.reader.objects], 1)
         fell = (kp_low < self.subgoals.table_top - self.cfg.fall_height).any(1)
         dropped = self.subgoals.dropped(pq, seg, self.cfg.drop_height) & ~done_seg
@@ -227,9 +245,8 @@ class ResidualEnv(EnvBase):
         in_goal = self.prior.seg_stage[seg] == GOAL
         self.stats.step(reward, parts, fault, overflow, nan,
                         goal_ok=done_seg & in_goal & ~fault, goal_fail=done & ~success & ~done_seg & in_goal)
-        if done.any():
-            self.stats.episodes(done, self.seg + success.long(), self.start_seg, success, self.ep_return,
-                                self.ep_len, fell | dropped, truncated)
+        self.stats.episodes(done, self.seg + success.long(), self.start_seg, success, self.ep_return,
+                            self.ep_len, fell | dropped, truncated)
         return TensorDict({"observation": self.observe(rd), "reward": reward.unsqueeze(1),
                            "done": done.unsqueeze(1), "terminated": terminated.unsqueeze(1),
                            "truncated": truncated.unsqueeze(1)}, batch_size=self.batch_size, device=self.device)
@@ -274,7 +291,8 @@ class EpisodeStats:
         self.term_sums = {k: z() for k in self.terms}
         self.faults, self.overflow, self.nan = z(), z(), z()
         self.goal_ok, self.goal_fail = z(), z()
-        self.finished: list[dict] = []
+        self._finished: list[dict] = []
+        self._pending: list[tuple[torch.Tensor, dict]] = []  # (done mask, values) per step, on the device
 
     def step(self, reward, parts, fault, overflow, nan, goal_ok, goal_fail):
         self.goal_ok += goal_ok.sum()
@@ -288,11 +306,23 @@ class EpisodeStats:
         self.nan += nan.sum()
 
     def episodes(self, done, subgoals, start, success, ret, length, dropped, timeout):
+        """Keep this step's outcomes of every world and its done mask: selecting the ended episodes
+        (``v[done]``, a size known only on the device) waits until :attr:`finished` is read."""
         world = torch.arange(done.numel(), device=done.device)
-        self.finished.append({k: v[done].cpu() for k, v in (("world", world), ("subgoals", subgoals), ("start", start),
-                                                             ("success", success), ("return", ret),
-                                                             ("length", length), ("dropped", dropped),
-                                                             ("timeout", timeout))})
+        self._pending.append((done.clone(), {k: v.clone() for k, v in (
+            ("world", world), ("subgoals", subgoals), ("start", start), ("success", success), ("return", ret),
+            ("length", length), ("dropped", dropped), ("timeout", timeout))}))
+
+    @property
+    def finished(self) -> list[dict]:
+        """Each step's ended episodes, on the CPU (one host sync per read, not per step)."""
+        if self._pending:  # stacked: one copy to the host per field, episodes in (step, world) order
+            done = torch.stack([d for d, _ in self._pending]).cpu()
+            if done.any():
+                keys = self._pending[0][1]
+                self._finished.append({k: torch.stack([v[k] for _, v in self._pending]).cpu()[done] for k in keys})
+            self._pending.clear()
+        return self._finished
 
     def pop(self) -> dict:
         """Means since the last pop; episode metrics over the episodes that ended in that time."""
@@ -306,8 +336,9 @@ class EpisodeStats:
         nan = float("nan")
         out.update({"episodes": 0, "subgoals_reached": nan, "subgoals_reached_all": nan, "success_rate": nan,
                     "episode_return": nan, "episode_length": nan, "dropped_rate": nan, "timeout_rate": nan})
-        if self.finished:
-            ep = {k: torch.cat([f[k] for f in self.finished]) for k in self.finished[0]}
+        finished = self.finished
+        if finished:
+            ep = {k: torch.cat([f[k] for f in finished]) for k in finished[0]}
             s0 = ep["start"] == 0
             out.update({
                 "episodes": int(len(ep["subgoals"])),

@@ -12,6 +12,7 @@ from typing import Callable, Optional
 import torch
 
 from demobot.scene.scene import Scene
+from demobot.utils.worlds import world_mask
 
 # Fields of a snapshot: everything that determines the next step of a world (MuJoCo's
 # mjSTATE_INTEGRATION minus what DemoBot never sets: mocap, applied forces, user data).
@@ -113,6 +114,18 @@ class BatchedSim(ABC):
         if ids.dtype == torch.bool:
             ids = ids.nonzero().squeeze(1)
         return ids.long()
+
+    def mask(self, world_ids=None) -> torch.Tensor:
+        """[N] bool: all worlds (None), a bool mask as it is, or the worlds of an index list."""
+        return world_mask(world_ids, self.num_worlds, self.device)
+
+    def set_where(self, field: str, value: torch.Tensor, mask: torch.Tensor) -> None:
+        """Write ``value`` (all worlds' rows) into the worlds where ``mask`` [N] holds, keep the others.
+
+        The masked write of the environment step: no index list, so nothing waits for the device."""
+        view = self.get(field)
+        m = mask.reshape((-1,) + (1,) * (view.dim() - 1))
+        self.set(field, torch.where(m, value.to(device=view.device, dtype=view.dtype), view))
 
     @abstractmethod
     def reset(self, mask: torch.Tensor, forward: bool = True) -> None:
