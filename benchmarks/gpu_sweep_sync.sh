@@ -12,7 +12,7 @@ export PYTHONPATH=/tmp/site:$PWD PYTHONUNBUFFERED=1
 SIM=${SIM:-mujoco_warp}; DEVICE=${DEVICE:-cuda}
 PHASE=${PHASE:-1}; N=${N:-1024}; TRAIN_S=${TRAIN_S:-300}; EPISODES=${EPISODES:-256}
 SEEDS=${SEEDS:-"0 1 2"}
-ABLATIONS=${ABLATIONS:-"none no_prior no_clip no_pregrasp no_segment no_reset rl_only"}
+ABLATIONS=${ABLATIONS:-"none no_prior no_clip no_pregrasp no_segment no_reset"}  # rl_only = no_prior (conf/ablation)
 S=/tmp/sweep
 mkdir -p "$S" "${OUT:-/tmp/out}"
 pack() { tar czf "${OUT:-/tmp/out}/sweep_phase$PHASE.tgz" -C "$S" --exclude='*.pt' --exclude='policy' . ; }

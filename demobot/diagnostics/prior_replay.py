@@ -116,8 +116,9 @@ def _subtree(m, root: int) -> set:
 
 def main(argv=None) -> None:
     argv = sys.argv[1:] if argv is None else argv
-    if not argv:
-        sys.exit(__doc__)
+    if not argv or argv[0] in ("-h", "--help"):
+        print(__doc__)
+        sys.exit(0 if argv else 2)
     from hydra import compose, initialize_config_dir
 
     from demobot import plugin_loader

@@ -51,6 +51,11 @@ def _box_corners(size) -> np.ndarray:
     return np.array([[x, y, z + sz] for x in (-sx, sx) for y in (-sy, sy) for z in (-sz, sz)])
 
 
+def _corners(lo, hi) -> np.ndarray:
+    """The 8 corners of the axis-aligned box between two corners (object frame)."""
+    return np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])], float)
+
+
 def _cylinder(radius: float, length: float, sections: int = 24) -> trimesh.Trimesh:
     m = trimesh.creation.cylinder(radius=radius, height=length, sections=sections)
     m.apply_translation([0, 0, length / 2])
@@ -89,9 +94,14 @@ def handle(name: str, radius: float = 0.012, length: float = 0.10, grip_size=(0.
 
 def base_with_hole(
     name: str, size=(0.08, 0.08, 0.05), peg_radius: float = 0.012, clearance: float = 0.001,
-    hole_depth: float = 0.04, sectors: int = 16, **kw,
+    hole_depth: float = 0.04, sectors: int = 16, tab=None, **kw,
 ) -> ObjectAsset:
     """A block with a blind round hole of radius ``peg_radius + clearance`` in the top face.
+
+    ``tab`` ([x, y, z] size, optional) adds a bar that sticks out of the block's +y face, centred in x, on
+    the table: a grip a hand can hold from above while the hole stays free (sync's in-air insertion). The
+    object frame stays at the hole (the block's centre); the keypoints become the corners of the whole
+    bounding box.
 
     The visual hole wall is ``sectors`` convex prisms, each the part of the block's square footprint that
     lies in one angular sector and outside that sector's chord of the hole circle; a slab closes the
@@ -120,8 +130,26 @@ def base_with_hole(
         verts = np.concatenate([np.c_[xy, np.full(len(xy), floor)], np.c_[xy, np.full(len(xy), sz)]])
         pieces.append(trimesh.convex.convex_hull(verts))
     colliders = [_box_collider([-sx / 2, -sy / 2, 0.0], [sx / 2, sy / 2, floor]), *_hole_walls(half, r, floor, sz)]
-    return ObjectAsset(name, pieces, _box_corners(size), False, params={"hole_radius": r, "hole_top": sz},
+    keypoints = _box_corners(size)
+    if tab is not None:
+        tx, ty, tz = _tab_size(name, tab, sx)
+        lo, hi = [-tx / 2, sy / 2, 0.0], [tx / 2, sy / 2 + ty, tz]
+        bar = trimesh.creation.box(bounds=[lo, hi])
+        pieces.append(bar)
+        colliders.append(_box_collider(lo, hi))
+        keypoints = _corners([-sx / 2, -sy / 2, 0.0], [sx / 2, sy / 2 + ty, max(sz, tz)])
+    return ObjectAsset(name, pieces, keypoints, False, params={"hole_radius": r, "hole_top": sz},
                        axis=np.array([[0, 0, floor], [0, 0, sz]], float), colliders=colliders, **kw)
+
+
+def _tab_size(name: str, tab, block_x: float) -> tuple[float, float, float]:
+    if not (isinstance(tab, (list, tuple)) or hasattr(tab, "__len__")) or len(tab) != 3:
+        raise ConfigError(f"object '{name}': tab must be its [x, y, z] size in metres, got {tab!r}")
+    tx, ty, tz = (float(v) for v in tab)
+    _positive(name, tab_x=tx, tab_y=ty, tab_z=tz)
+    if tx > block_x:
+        raise ConfigError(f"object '{name}': tab x size {tx} is wider than the block ({block_x})")
+    return tx, ty, tz
 
 
 def _hole_walls(half: np.ndarray, r: float, z0: float, z1: float) -> list[Primitive]:

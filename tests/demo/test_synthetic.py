@@ -69,3 +69,17 @@ def test_every_task_has_a_demo_script_that_reaches_its_goals(task_name, builtin)
     moved = next(n for n, g in goal.items() if 'relative_to' in g)
     rel = np.linalg.inv(m["objects"][goal[moved]["relative_to"]][last]) @ m["objects"][moved][last]
     assert np.allclose(rel[:3, 3], goal[moved]["pos"], atol=1e-9)  # inserted at the demo's last keyframe
+
+
+def test_the_hand_closes_on_the_part_it_holds():
+    """The grasp width and palm clearance come from the pieces near the grasp point: the tab, not the block."""
+    import numpy as np
+
+    from demobot.demo.synthetic.motion import _held_vertices
+    from demobot.objects import make_object
+
+    tabbed = make_object("base", "base_with_hole", tab=[0.05, 0.18, 0.05])
+    held = _held_vertices(tabbed, np.array([0.0, 0.16, 0.04]))
+    assert np.isclose(np.ptp(held[:, 0]), 0.05) and held[:, 1].min() >= 0.04 - 1e-9
+    plain = make_object("base", "base_with_hole")
+    assert len(_held_vertices(plain, np.array([0.0, 0.0, 0.04]))) == len(plain.visual.vertices)

@@ -71,3 +71,20 @@ def test_shaft_collider_is_the_visual_cylinder(shape):
     hi = np.max([np.asarray(c.pos) + np.r_[c.size[0], c.size[0], c.size[1]] if c.kind == "cylinder"
                  else np.asarray(c.pos) + c.size for c in o.colliders], axis=0)
     assert np.allclose(np.c_[lo, hi].T, o.visual.bounds, atol=1e-9)
+
+
+def test_base_tab_sticks_out_of_the_block_along_y_and_leaves_the_hole_free():
+    b = make_object("base", "base_with_hole", size=(0.08, 0.08, 0.05), hole_depth=0.04, tab=[0.05, 0.18, 0.05])
+    assert np.allclose(b.visual.bounds, [[-0.04, -0.04, 0.0], [0.04, 0.22, 0.05]])
+    # keypoints: the corners of the whole bounding box; the hole (axis) stays at the object frame's origin
+    assert np.allclose(b.keypoints.min(0), [-0.04, -0.04, 0.0]) and np.allclose(b.keypoints.max(0), [0.04, 0.22, 0.05])
+    assert np.allclose(b.axis[:, :2], 0)
+    plain = make_object("base", "base_with_hole", size=(0.08, 0.08, 0.05), hole_depth=0.04)
+    assert abs(sum(p.volume for p in b.pieces) - sum(p.volume for p in plain.pieces) - 0.05 * 0.18 * 0.05) < 1e-9
+    tab = b.colliders[-1]
+    assert len(b.colliders) == 6 and tab.kind == "box"
+    assert _inside(tab, np.array([[0.0, 0.13, 0.025]]))[0] and not _inside(tab, np.array([[0.0, 0.0, 0.025]]))[0]
+    with pytest.raises(ConfigError, match="tab x size"):
+        make_object("base", "base_with_hole", tab=[0.10, 0.1, 0.05])
+    with pytest.raises(ConfigError, match=r"tab must be its \[x, y, z\] size"):
+        make_object("base", "base_with_hole", tab=[0.05, 0.1])

@@ -102,6 +102,17 @@ def _grasp_geometry(layer: OpenSkeleton, side: str, width: float):
     return best[1], best[2]
 
 
+def _held_vertices(asset, point: np.ndarray, reach: float = 0.06) -> np.ndarray:
+    """Vertices of the object's pieces that come within ``reach`` of the grasp point: the part in the hand.
+
+    For a compact object that is all of it; for the sync base's tab it is the tab, so the closure fits the
+    tab's width and the palm clears the tab, not the block beside it.
+    """
+    near = [p.vertices for p in asset.pieces
+            if np.linalg.norm(np.clip(point, p.bounds[0], p.bounds[1]) - point) <= reach]
+    return np.concatenate(near) if near else asset.visual.vertices
+
+
 def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
     """Per-frame motion of both hands and every object; ``assets``: object name -> ObjectAsset."""
     fps = script.fps
@@ -124,15 +135,16 @@ def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
         g = script.grasps.get(o.name, {})
         side = side_of[task.hands[o.name]]
         a = assets[o.name]
-        width = float(np.ptp(a.visual.vertices[:, :2], axis=0).min())
+        point = np.asarray(g.get("point", [0, 0, 0.6 * a.visual.bounds[1, 2]]), float)
+        held = _held_vertices(a, point)
+        width = float(np.ptp(held[:, :2], axis=0).min())
         closure, centre = _grasp_geometry(layers[side], side, width)
         R_oh = _frame_from(g.get("fingers", [1, 0, 0]), g.get("palm", [0, 0, -1]))
-        point = np.asarray(g.get("point", [0, 0, 0.6 * a.visual.bounds[1, 2]]), float)
         t_oh = point - R_oh @ centre
-        # keep the palm out of the object: its centre lies a gap beyond the object along the back of the hand
+        # keep the palm out of the object: its centre lies a gap beyond the held part along the back of the hand
         back = R_oh[:, 2]
         palm_centre = t_oh + R_oh @ _PALM_CENTRE
-        need = float(np.max(a.visual.vertices @ back)) + script.palm_gap - float(palm_centre @ back)
+        need = float(np.max(held @ back)) + script.palm_gap - float(palm_centre @ back)
         grasp[o.name] = (closure, _pose(R_oh, t_oh + back * max(0.0, need)))
     holds = []  # [object, side, T_hand_object, first frame, last frame]
     open_hold = {}
