@@ -3,7 +3,8 @@
 # Runs ON the GPU machine from the project root, after shared/device/README.md's two staging runs.
 # Carried in: .bench/train_sync_scene.pkl (Scene.save of the sync scene), .bench/processed_sync/ (the processed
 # 15-s synthetic demo), .whl/s3 (tqdm). Each phase fits one 10-minute command; phase 2 resumes phase 1.
-#   PHASE=1: install tqdm, eval of the prior replay (ablation=prior_only), train for TRAIN_S seconds, eval
+#   PHASE=1: install tqdm, eval of the prior replay (ablation=prior_only, beside the training), train for
+#            TRAIN_S seconds, eval
 #   PHASE=2: train for TRAIN_S more seconds (resuming phase 1), eval; each phase packs its results into $OUT
 set -uo pipefail
 export PYTHONPATH=/tmp/site:$PWD PYTHONUNBUFFERED=1
@@ -18,9 +19,9 @@ common=(+task=sync sim=$SIM device=$DEVICE scene_file=.bench/train_sync_scene.pk
 if [ "$PHASE" = 1 ]; then
   python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl
   nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$R/card.txt"
+  # the prior's replay runs beside the training (another process on the same GPU), not before it
   python3 -m demobot "${common[@]}" stage=eval ablation=prior_only eval.episodes="$EPISODES" eval.video=false \
-    hydra.run.dir="$R/prior_only" 2>&1 | tail -5
-  pack
+    hydra.run.dir="$R/prior_only" > "$R/prior_only.log" 2>&1 &
 fi
 python3 -m demobot "${common[@]}" stage=train train.num_envs="$N" train.iterations=100000 train.time_limit_s="$TRAIN_S" \
   train.checkpoint_every=10 train.keep_checkpoints=1 train.export=false train.resume="$([ "$PHASE" = 1 ] && echo null || echo "$R/train")" \
@@ -30,6 +31,8 @@ ck=$(ls "$R"/train$PHASE/checkpoints/*.pt | tail -1)
 python3 -m demobot "${common[@]}" stage=eval eval.episodes="$EPISODES" eval.video=false eval.checkpoint="$ck" \
   hydra.run.dir="$R/eval$PHASE" 2>&1 | tail -5
 cp "$ck" "${OUT:-/tmp/out}/"
+wait  # the prior's replay
+tail -3 "$R/prior_only.log" 2>/dev/null
 # phase 2 resumes train/ (phase 1's run folder, moved there) and writes train2/
 if [ "$PHASE" = 1 ]; then mv "$R/train1" "$R/train"; fi
 pack
