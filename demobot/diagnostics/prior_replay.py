@@ -1,6 +1,6 @@
 """Why does the prior not do the task? Replay it open loop and measure where it breaks.
 
-    python -m demobot.diagnostics.prior_replay <processed dir> [hydra overrides, e.g. +task=sync]
+    python -m demobot.diagnostics.prior_replay <processed dir> [--squeeze=RAD] [hydra overrides, e.g. +task=sync]
 
 Three measurements, each about one link of the chain demo -> prior -> simulation:
 
@@ -64,9 +64,29 @@ def hand_table_penetration(scene, arrays: dict) -> dict:
     return out
 
 
-def replay(env) -> dict:
-    """The prior through ``env``'s actuator and simulator (world 0), zero residual; the env should index the
-    demo by global time (``ablation=no_segment``) with the curricula off, as :func:`main` composes it."""
+# Allegro's flexion joints (every finger's joints 1-3, the thumb's 13-15; not the spread 0/4/8 nor the
+# thumb's rotation 12): a positive residual on them closes the hand
+_FLEXION = {f"joint_{k}.0" for k in (1, 2, 3, 5, 6, 7, 9, 10, 11, 13, 14, 15)}
+
+
+def squeeze_residual(env, held: dict, squeeze: float) -> torch.Tensor:
+    """[T_frames, nu]: ``squeeze`` rad on the flexion joints of each hand while the demo holds its object."""
+    info, task = env.sim.info, env.task
+    names = info.actuator_joint_names()
+    out = torch.zeros(len(next(iter(held.values()))), env.nu)
+    for obj, frames in held.items():
+        robot = task.hands.get(obj)
+        if robot is None:
+            continue
+        dims = [i for i, n in enumerate(names) if n.startswith(f"{robot}/") and n.split("/", 1)[1] in _FLEXION]
+        out[torch.as_tensor(frames).nonzero().squeeze(1)[:, None], torch.as_tensor(dims)] = squeeze
+    return out
+
+
+def replay(env, residual: torch.Tensor | None = None) -> dict:
+    """The prior through ``env``'s actuator and simulator (world 0); the env should index the demo by
+    global time (``ablation=no_segment``) with the curricula off, as :func:`main` composes it.
+    ``residual`` [T_frames, nu]: added to the prior at each demo frame (zero: the prior alone)."""
     env.reset()
     arm = torch.cat([torch.as_tensor(r.actuator_ids[:r.n_arm]) for r in env.sim.info.robots])
     zero = torch.zeros(1, env.nu)
@@ -74,7 +94,11 @@ def replay(env) -> dict:
     lift = dict.fromkeys(start, 0.0)
     err = []
     for _ in range(int(env.prior.duration / env.dt)):
-        target, qd_des = env.targets_and_velocity(zero)
+        delta = zero
+        if residual is not None:
+            frame = min(int(float(env.sim.get("time")[0]) * env.prior.fps), len(residual) - 1)
+            delta = residual[frame][None]
+        target, qd_des = env.targets_and_velocity(delta)
         env.sim.step(env.cfg.decimation, env.c.actuator.control(target, qd_des))
         rd = env.reader.read()
         err.append(float((rd.q - target).abs()[0, arm].max()))
@@ -86,18 +110,23 @@ def replay(env) -> dict:
             "object_max_lift_m": {o: round(v, 4) for o, v in lift.items()}}
 
 
-def diagnose(cfg, processed) -> dict:
+def diagnose(cfg, processed, squeeze: float = 0.0) -> dict:
     from demobot.envs.build import make_env
+    from demobot.pipeline.grasp_report import held_frames
 
     env = make_env(cfg, 1, processed)  # one scene for the kinematic checks and the replay
     meta, arrays = load_processed(processed, task=env.task.task_name)
     scene = env.c.scene
     blocks = lambda x: np.round(1e3 * np.maximum.reduceat(x, np.arange(0, len(x), 10))).astype(int).tolist()  # noqa: E731
     off, pen = palm_off_target(scene, arrays), hand_table_penetration(scene, arrays)
-    return {"frames": len(arrays["q"]), "segments": [(s["label"], s["start"], s["end"]) for s in meta["segments"]],
+    out = {"frames": len(arrays["q"]), "segments": [(s["label"], s["start"], s["end"]) for s in meta["segments"]],
             "palm_off_target_mm": {k: blocks(v) for k, v in off.items()},
             "table_penetration_mm": {k: blocks(v) for k, v in pen.items()},
             "replay": replay(env)}
+    if squeeze:  # can a residual within the clip hold what the prior only touches?
+        held = held_frames(env.task, [(s["start"], s["end"]) for s in meta["segments"]], len(arrays["q"]))
+        out["replay_squeeze"] = {"squeeze_rad": squeeze, **replay(env, squeeze_residual(env, held, squeeze))}
+    return out
 
 
 def _pose(pos, xmat) -> np.ndarray:
@@ -125,11 +154,12 @@ def main(argv=None) -> None:
     from demobot.app import CONF_DIR
 
     plugin_loader.load_builtin()
-    overrides = argv[1:] or ["+task=sync"]
+    squeeze = [float(a.split("=", 1)[1]) for a in argv[1:] if a.startswith("--squeeze=")]
+    overrides = [a for a in argv[1:] if not a.startswith("--squeeze=")] or ["+task=sync"]
     with initialize_config_dir(CONF_DIR, version_base="1.3"):
         cfg = compose("config", overrides=["sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0", "curriculum=[]",
                                            "ablation=no_segment", *overrides])
-    text = json.dumps(diagnose(cfg, argv[0]), indent=1)
+    text = json.dumps(diagnose(cfg, argv[0], squeeze[-1] if squeeze else 0.0), indent=1)
     print(re.sub(r"\[\s+([^\[\]{}]*?)\s+\]", lambda mt: "[" + re.sub(r"\s+", " ", mt.group(1)) + "]", text))
 
 

@@ -36,3 +36,19 @@ def test_diagnose_reports_every_part(sync_processed):
         assert set(rep[key]) == {"left", "right"} and all(len(v) == n_blocks for v in rep[key].values())
     assert 0 < rep["replay"]["arm_tracking_err_rad"]["mean"] < 0.1
     assert set(rep["replay"]["object_max_lift_m"]) == {"base", "peg"}
+
+
+def test_squeeze_closes_only_the_flexion_joints_of_the_holding_hand_while_it_holds(sync_processed):
+    from demobot.diagnostics.prior_replay import squeeze_residual
+    from demobot.envs.build import make_env
+
+    env = make_env(compose_config("+task=sync", "sim=mujoco"), 1, sync_processed)
+    T = 20
+    held = {"base": np.zeros(T, bool), "peg": np.zeros(T, bool)}
+    held["base"][5:12] = True  # the left hand holds the base in frames 5-11
+    res = squeeze_residual(env, held, 0.25).numpy()
+    names = env.sim.info.actuator_joint_names()
+    left_flex = [i for i, n in enumerate(names) if n.startswith("left/joint_") and n.split("_")[-1] not in
+                 ("0.0", "4.0", "8.0", "12.0")]
+    assert len(left_flex) == 12 and np.all(res[5:12][:, left_flex] == 0.25)
+    assert res.sum() == 0.25 * 12 * 7  # nothing on the arms, the spread joints, the thumb's rotation, the right hand
