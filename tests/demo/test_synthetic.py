@@ -83,3 +83,21 @@ def test_the_hand_closes_on_the_part_it_holds():
     assert np.isclose(np.ptp(held[:, 0]), 0.05) and held[:, 1].min() >= 0.04 - 1e-9
     plain = make_object("base", "base_with_hole")
     assert len(_held_vertices(plain, np.array([0.0, 0.0, 0.04]))) == len(plain.visual.vertices)
+
+
+def test_a_grasp_whose_thumb_axis_runs_along_the_held_part_is_flagged(caplog):
+    import logging
+
+    import numpy as np
+
+    from demobot.demo.synthetic.motion import _check_straddle, _frame_from, _held_vertices
+    from demobot.objects import make_object
+
+    tabbed = make_object("base", "base_with_hole", tab=[0.05, 0.18, 0.05])
+    held = _held_vertices(tabbed, np.array([0.0, 0.16, 0.04]))
+    along_x = _frame_from([0.87, 0, -0.5], [-0.5, 0, -0.87])  # thumb axis along the tab's 18 cm
+    along_y = _frame_from([0, -1, 0], [0, 0, -1])  # fingers along the tab: thumb axis across its 5 cm
+    with caplog.at_level(logging.WARNING):
+        assert not _check_straddle("base", held, along_x, 0.05)
+        assert _check_straddle("base", held, along_y, 0.05)
+    assert "thumb and fingers will not oppose" in caplog.text

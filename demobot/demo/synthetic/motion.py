@@ -11,6 +11,7 @@ segment is its last frame; a short hold closes the demo.
 """
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,6 +22,8 @@ from demobot.demo.format import Keyframe
 from demobot.demo.synthetic.postures import grasp_pose
 from demobot.errors import ConfigError
 from demobot.hands.mano import OpenSkeleton
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -102,6 +105,23 @@ def _grasp_geometry(layer: OpenSkeleton, side: str, width: float):
     return best[1], best[2]
 
 
+def _check_straddle(name: str, held: np.ndarray, R_oh: np.ndarray, width: float, slack: float = 0.02) -> bool:
+    """Warn when the thumb-to-fingers axis of the grasp does not straddle the held part's narrow side.
+
+    The closure's span runs across the palm (the hand frame's y axis, within ~20 deg at the closures
+    that fit 3-8 cm), and is fitted to the held part's narrowest horizontal side; when the part is far
+    longer along the hand's y axis, thumb and fingers land on its top and ends, not on opposite sides,
+    and nothing is pinched (the sync tab with the fingers along x: docs/results/learning_log.md)."""
+    y = R_oh[:, 1]
+    across = float(np.ptp(held @ y))
+    if across > width + slack:
+        log.warning("demo.grasps.%s: the thumb-to-fingers axis (object frame %s) crosses the held part over "
+                    "%.3f m, its narrow side is %.3f m: thumb and fingers will not oppose; turn the hand about "
+                    "its palm normal", name, np.round(y, 2).tolist(), across, width)
+        return False
+    return True
+
+
 def _held_vertices(asset, point: np.ndarray, reach: float = 0.06) -> np.ndarray:
     """Vertices of the object's pieces that come within ``reach`` of the grasp point: the part in the hand.
 
@@ -140,6 +160,7 @@ def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
         width = float(np.ptp(held[:, :2], axis=0).min())
         closure, centre = _grasp_geometry(layers[side], side, width)
         R_oh = _frame_from(g.get("fingers", [1, 0, 0]), g.get("palm", [0, 0, -1]))
+        _check_straddle(o.name, held, R_oh, width)
         t_oh = point - R_oh @ centre
         # keep the palm out of the object: its centre lies a gap beyond the held part along the back of the hand
         back = R_oh[:, 2]
