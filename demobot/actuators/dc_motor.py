@@ -58,4 +58,3 @@ class DCMotor(Actuator):
     def load_state_dict(self, state):
         for k, v in state.items():
             self.params[k].copy_(v)
-

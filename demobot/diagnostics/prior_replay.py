@@ -23,6 +23,8 @@ import numpy as np
 import torch
 
 from demobot.pipeline.artifact import load_processed
+from demobot.scene.info import is_collider
+from demobot.utils.rotations import pose_matrix
 
 
 def palm_off_target(scene, arrays: dict) -> dict:
@@ -45,16 +47,16 @@ def hand_table_penetration(scene, arrays: dict) -> dict:
     d = mujoco.MjData(m)
     out = {}
     fromto = np.zeros(6)
-    static = [g for g in range(m.ngeom) if m.body_weldid[m.geom_bodyid[g]] == 0 and (m.geom_contype[g] or m.geom_conaffinity[g])]
+    static = [g for g in range(m.ngeom) if m.body_weldid[m.geom_bodyid[g]] == 0 and is_collider(m, g)]
     for r in info.robots:
         hand_bodies = _subtree(m, r.palm_body)
-        geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] in hand_bodies and (m.geom_contype[g] or m.geom_conaffinity[g])]
+        geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] in hand_bodies and is_collider(m, g)]
         depth = np.zeros(len(arrays["q"]))
         for t, q in enumerate(arrays["q"]):
             d.qpos[:] = info.posture_qpos(q)
             mujoco.mj_kinematics(m, d)
             # move the hand rigidly from where the arm put it to where retargeting wanted it
-            T_have = _pose(d.xpos[r.palm_body], d.xmat[r.palm_body])
+            T_have = pose_matrix(d.xmat[r.palm_body].reshape(3, 3), d.xpos[r.palm_body])
             T_move = arrays[f"hand_base_{r.name}"][t] @ np.linalg.inv(T_have)
             for g in geoms:
                 d.geom_xpos[g] = T_move[:3, :3] @ d.geom_xpos[g] + T_move[:3, 3]
@@ -127,12 +129,6 @@ def diagnose(cfg, processed, squeeze: float = 0.0) -> dict:
         held = held_frames(env.task, [(s["start"], s["end"]) for s in meta["segments"]], len(arrays["q"]))
         out["replay_squeeze"] = {"squeeze_rad": squeeze, **replay(env, squeeze_residual(env, held, squeeze))}
     return out
-
-
-def _pose(pos, xmat) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = np.asarray(xmat).reshape(3, 3), pos
-    return T
 
 
 def _subtree(m, root: int) -> set:

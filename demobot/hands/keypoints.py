@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from demobot.utils.rotations import pose_matrix
+
 # bones (parent, child) of the 21 keypoints
 BONES = [(0, 1), (1, 2), (2, 3), (3, 4)] + [(0, b) for b in (5, 9, 13, 17)] + \
     [(b + k, b + k + 1) for b in (5, 9, 13, 17) for k in range(3)]
@@ -20,6 +22,4 @@ def palm_axes(kp: np.ndarray) -> np.ndarray:
 
 def palm_frame(kp: np.ndarray) -> np.ndarray:
     """A rigid 4x4 frame on the palm: palm_axes at the wrist."""
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = palm_axes(kp), kp[0]
-    return T
+    return pose_matrix(palm_axes(kp), kp[0])

@@ -46,14 +46,15 @@ def _axis_keypoints(length: float) -> np.ndarray:
     return np.array([[0.0, 0.0, 0.0], [0.0, 0.0, length / 2], [0.0, 0.0, length]])
 
 
-def _box_corners(size) -> np.ndarray:
-    sx, sy, sz = (s / 2 for s in size)
-    return np.array([[x, y, z + sz] for x in (-sx, sx) for y in (-sy, sy) for z in (-sz, sz)])
-
-
 def _corners(lo, hi) -> np.ndarray:
     """The 8 corners of the axis-aligned box between two corners (object frame)."""
     return np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])], float)
+
+
+def _box_corners(size) -> np.ndarray:
+    """The corners of a box of ``size`` standing on the object frame's origin."""
+    sx, sy, sz = size
+    return _corners([-sx / 2, -sy / 2, 0.0], [sx / 2, sy / 2, sz])
 
 
 def _cylinder(radius: float, length: float, sections: int = 24) -> trimesh.Trimesh:
@@ -143,9 +144,10 @@ def base_with_hole(
 
 
 def _tab_size(name: str, tab, block_x: float) -> tuple[float, float, float]:
-    if not (isinstance(tab, (list, tuple)) or hasattr(tab, "__len__")) or len(tab) != 3:
-        raise ConfigError(f"object '{name}': tab must be its [x, y, z] size in metres, got {tab!r}")
-    tx, ty, tz = (float(v) for v in tab)
+    try:
+        tx, ty, tz = (float(v) for v in tab)
+    except (TypeError, ValueError):
+        raise ConfigError(f"object '{name}': tab must be its [x, y, z] size in metres, got {tab!r}") from None
     _positive(name, tab_x=tx, tab_y=ty, tab_z=tz)
     if tx > block_x:
         raise ConfigError(f"object '{name}': tab x size {tx} is wider than the block ({block_x})")

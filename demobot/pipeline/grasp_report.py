@@ -13,6 +13,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from demobot.scene.info import is_collider
+
 THUMB = 3  # SceneInfo.fingertip_bodies order: index, middle, ring, thumb
 
 
@@ -45,7 +47,7 @@ def grasp_report(scene, q: np.ndarray, object_poses: dict, hands: dict, held: di
     tip_geoms = {n: [_geom_of(m, b) for b in r.fingertip_bodies] for n, r in robots.items()}
     # the objects' colliders only: a visual mesh is one convex hull to mj_geomDistance, which for the sync
     # base's tab fills the corners between the tab and the block
-    obj_geoms = {n: [g for g in range(m.ngeom) if m.geom_bodyid[g] == o.body and _collides(m, g)]
+    obj_geoms = {n: [g for g in range(m.ngeom) if m.geom_bodyid[g] == o.body and is_collider(m, g)]
                  for n, o in objects.items()}
     pairs = [(hands[n], n) for n in object_poses if hands.get(n) in robots and held.get(n, np.zeros(0)).any()]
     dist = {p: [] for p in pairs}
@@ -69,12 +71,8 @@ def grasp_report(scene, q: np.ndarray, object_poses: dict, hands: dict, held: di
     return out
 
 
-def _collides(m, g: int) -> bool:
-    return bool(m.geom_contype[g] or m.geom_conaffinity[g])
-
-
 def _geom_of(m, body: int) -> int:
-    geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == body and _collides(m, g)]
+    geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == body and is_collider(m, g)]
     if not geoms:
         raise ValueError(f"grasp report: fingertip body {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, body)} "
                          f"has no collision geom")

@@ -84,7 +84,7 @@ class SuccessGatedReset(ResetStrategy):
 
     def state_dict(self) -> dict:
         return {"buffers": [None if b is None else {f: getattr(b, f).cpu() for f in STATE_FIELDS} for b in self.buffers],
-                "count": self.count.cpu(), "head": self.head.cpu(), "capacity_rows": self.capacity + 1}
+                "count": self.count.cpu(), "head": self.head.cpu()}
 
     def load_state_dict(self, state: dict) -> None:
         bufs = []

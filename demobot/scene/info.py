@@ -7,6 +7,11 @@ import mujoco
 import numpy as np
 
 
+def is_collider(model, geom: int) -> bool:
+    """The geom takes part in contacts (a visual-only geom has contype = conaffinity = 0)."""
+    return bool(model.geom_contype[geom] or model.geom_conaffinity[geom])
+
+
 @dataclass
 class RobotInfo:
     name: str

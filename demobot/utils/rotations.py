@@ -1,6 +1,7 @@
-"""Batched quaternion helpers in MuJoCo's wxyz order (DESIGN.md conventions)."""
+"""Batched quaternion helpers in MuJoCo's wxyz order (DESIGN.md conventions), and the numpy 4x4 pose matrix."""
 from __future__ import annotations
 
+import numpy as np
 import torch
 
 
@@ -23,3 +24,10 @@ def quat_apply(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
 def yaw_quat(yaw: torch.Tensor) -> torch.Tensor:
     z = torch.zeros_like(yaw)
     return torch.stack([torch.cos(yaw / 2), z, z, torch.sin(yaw / 2)], -1)
+
+
+def pose_matrix(R, t) -> np.ndarray:
+    """The 4x4 homogeneous transform of rotation ``R`` [3, 3] and translation ``t`` [3] (numpy)."""
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = R, t
+    return T

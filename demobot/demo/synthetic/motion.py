@@ -22,6 +22,7 @@ from demobot.demo.format import Keyframe
 from demobot.demo.synthetic.postures import grasp_pose
 from demobot.errors import ConfigError
 from demobot.hands.mano import OpenSkeleton
+from demobot.utils.rotations import pose_matrix
 
 log = logging.getLogger(__name__)
 
@@ -40,12 +41,6 @@ class DemoScript:
 
 
 _PALM_CENTRE = np.array([0.045, 0.0, -0.013])  # palm surface centre in the hand frame (open skeleton)
-
-
-def _pose(R, t) -> np.ndarray:
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = R, t
-    return T
 
 
 def _frame_from(fingers, palm) -> np.ndarray:
@@ -83,7 +78,7 @@ class _Track:
                 s = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
                 if is_pose:
                     rots = Rotation.from_matrix(np.stack([v0[:3, :3], v1[:3, :3]]))
-                    out.append(_pose(Slerp([0, 1], rots)(s).as_matrix(), (1 - s) * v0[:3, 3] + s * v1[:3, 3]))
+                    out.append(pose_matrix(Slerp([0, 1], rots)(s).as_matrix(), (1 - s) * v0[:3, 3] + s * v1[:3, 3]))
                 else:
                     out.append((1 - s) * np.asarray(v0) + s * np.asarray(v1))
         out.append(keys[-1][1])  # the last key's own frame
@@ -140,14 +135,14 @@ def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
     current = {}  # object pose at the latest key
     for o in task.objects:
         R = Rotation.from_euler("z", o.yaw).as_matrix()
-        current[o.name] = _pose(R, [o.pos[0], o.pos[1], task.table_height - assets[o.name].bottom])
+        current[o.name] = pose_matrix(R, [o.pos[0], o.pos[1], task.table_height - assets[o.name].bottom])
     initial = {n: p.copy() for n, p in current.items()}
     hands = {}
     for s in sorted(set(side_of.values())):
         start = script.hand_start.get(s)
         if start is None:
             raise ConfigError(f"task '{task.task_name}': demo.hand_start.{s} is missing")
-        hands[s] = {"pose": _Track(_pose(np.eye(3), start)), "closure": _Track(0.0)}
+        hands[s] = {"pose": _Track(pose_matrix(np.eye(3), start)), "closure": _Track(0.0)}
     grasp = {}  # object -> (closure, T_object_hand)
     for o in task.objects:
         if task.hands.get(o.name) is None:
@@ -166,7 +161,7 @@ def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
         back = R_oh[:, 2]
         palm_centre = t_oh + R_oh @ _PALM_CENTRE
         need = float(np.max(held @ back)) + script.palm_gap - float(palm_centre @ back)
-        grasp[o.name] = (closure, _pose(R_oh, t_oh + back * max(0.0, need)))
+        grasp[o.name] = (closure, pose_matrix(R_oh, t_oh + back * max(0.0, need)))
     holds = []  # [object, side, T_hand_object, first frame, last frame]
     open_hold = {}
 
@@ -217,7 +212,7 @@ def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
                 gcfg = goals.get(n)
                 if gcfg is None:
                     raise ConfigError(f"task '{task.task_name}': demo.goals.{seg.label} has no pose for '{n}'")
-                T = _pose(Rotation.from_euler("xyz", gcfg.get("rpy", [0, 0, 0])).as_matrix(), gcfg["pos"])
+                T = pose_matrix(Rotation.from_euler("xyz", gcfg.get("rpy", [0, 0, 0])).as_matrix(), gcfg["pos"])
                 ref = gcfg.get("relative_to")
                 targets[n] = (targets.get(ref, current.get(ref)) @ T) if ref is not None else T
             for n, s in acting.items():

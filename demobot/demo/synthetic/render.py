@@ -12,6 +12,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from demobot.hands import skeleton
+from demobot.utils.rotations import pose_matrix
 
 SKIN = [0.86, 0.66, 0.54, 1.0]
 OBJECT_COLOURS = [[0.15, 0.35, 0.85, 1], [0.92, 0.45, 0.10, 1], [0.20, 0.70, 0.30, 1], [0.75, 0.2, 0.6, 1]]
@@ -29,9 +30,7 @@ def look_at(pos, target, up=(0.0, 0.0, 1.0)) -> np.ndarray:
     x = np.cross(z, up)
     x /= np.linalg.norm(x)
     y = np.cross(z, x)
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = np.stack([x, y, z], 1), pos
-    return T
+    return pose_matrix(np.stack([x, y, z], 1), pos)
 
 
 def _quat(R) -> list[float]:
