@@ -2,7 +2,7 @@
 
     python -m demobot.diagnostics.prior_replay <processed dir> [--squeeze=RAD] [hydra overrides, e.g. +task=sync]
 
-Three measurements, each about one link of the chain demo -> prior -> simulation:
+Measurements, each about one link of the chain demo -> prior -> simulation:
 
 - ``palm_off_target_mm``: per 10-frame block, how far each robot's palm (forward kinematics of the
   artifact's q) is from the palm pose the hand retargeting asked for. Non-zero where the arm IK gave
@@ -10,7 +10,11 @@ Three measurements, each about one link of the chain demo -> prior -> simulation
 - ``table_penetration_mm``: the deepest the retargeted hand would go into the table if the arm had
   followed it exactly (the hand's colliders at the retargeted palm pose): the reason for the above.
 - ``replay``: the prior executed through the actuator on CPU MuJoCo, zero residual, demo indexed by
-  global time: the arms' tracking error and each object's highest lift above its start.
+  global time: the arms' tracking error, each object's highest lift above its start, and the force of
+  each hand on the object it holds (``hand_on_object_N``, per 10-frame block: the largest summed normal
+  force and the most negative net vertical force; a hand that presses the object down shows < 0).
+- ``replay_squeeze`` (with ``--squeeze=RAD``): the same with RAD added to every flexion joint of a hand
+  while the demo holds its object: whether a residual inside the clip (0.25 rad) can hold and lift it.
 """
 from __future__ import annotations
 
@@ -85,31 +89,60 @@ def squeeze_residual(env, held: dict, squeeze: float) -> torch.Tensor:
     return out
 
 
+def hand_forces(env) -> dict:
+    """"<robot>/<object>" -> (normal, vertical) N: the summed normal force of the robot's contacts with the
+    object it holds, and their net vertical force on it (negative: pushing it down), world 0 of CPU MuJoCo."""
+    m, d, info = env.sim.model, env.sim.datas[0], env.sim.info
+    robot_of = {o.body: env.task.hands.get(o.name) for o in info.objects if env.task.hands.get(o.name)}
+    names = {o.body: o.name for o in info.objects}
+    out = {f"{r}/{names[b]}": [0.0, 0.0] for b, r in robot_of.items()}
+    c6 = np.zeros(6)
+    for i, c in enumerate(d.contact[:d.ncon]):
+        b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
+        for obj, other, sign in ((b1, b2, -1.0), (b2, b1, 1.0)):  # the force acts from geom1 on geom2
+            robot = robot_of.get(obj)
+            if robot and mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, other).startswith(f"{robot}/"):
+                mujoco.mj_contactForce(m, d, i, c6)
+                key = f"{robot}/{names[obj]}"
+                out[key][0] += c6[0]
+                out[key][1] += sign * float((c.frame.reshape(3, 3).T @ c6[:3])[2])
+    return out
+
+
 def replay(env, residual: torch.Tensor | None = None) -> dict:
     """The prior through ``env``'s actuator and simulator (world 0); the env should index the demo by
     global time (``ablation=no_segment``) with the curricula off, as :func:`main` composes it.
-    ``residual`` [T_frames, nu]: added to the prior at each demo frame (zero: the prior alone)."""
+    ``residual`` [T_frames, nu]: added to the prior at each demo frame (zero: the prior alone).
+    ``hand_on_object_N``: per 10-frame block of the demo, the largest summed normal force of each hand on
+    the object it holds and the most negative net vertical force (a hand that pinches lifts: > 0)."""
     env.reset()
     arm = torch.cat([torch.as_tensor(r.actuator_ids[:r.n_arm]) for r in env.sim.info.robots])
     zero = torch.zeros(1, env.nu)
     start = {o: float(env.reader.read().kp[o][0, :, 2].min()) for o in env.reader.objects}
     lift = dict.fromkeys(start, 0.0)
     err = []
+    blocks = -(-int(round(env.prior.duration * env.prior.fps)) // 10) + 1
+    force = {k: np.zeros((blocks, 2)) for k in hand_forces(env)}
     for _ in range(int(env.prior.duration / env.dt)):
+        frame = int(float(env.sim.get("time")[0]) * env.prior.fps)
         delta = zero
         if residual is not None:
-            frame = min(int(float(env.sim.get("time")[0]) * env.prior.fps), len(residual) - 1)
-            delta = residual[frame][None]
+            delta = residual[min(frame, len(residual) - 1)][None]
         target, qd_des = env.targets_and_velocity(delta)
         env.sim.step(env.cfg.decimation, env.c.actuator.control(target, qd_des))
         rd = env.reader.read()
         err.append(float((rd.q - target).abs()[0, arm].max()))
         for o in lift:
             lift[o] = max(lift[o], float(rd.kp[o][0, :, 2].min()) - start[o])
+        b = min(frame // 10, blocks - 1)
+        for k, (normal, vertical) in hand_forces(env).items():
+            force[k][b] = max(force[k][b, 0], normal), min(force[k][b, 1], vertical)
     err = np.asarray(err)
     return {"arm_tracking_err_rad": {"mean": round(float(err.mean()), 4), "p95": round(float(np.quantile(err, 0.95)), 4),
                                      "max": round(float(err.max()), 4)},
-            "object_max_lift_m": {o: round(v, 4) for o, v in lift.items()}}
+            "object_max_lift_m": {o: round(v, 4) for o, v in lift.items()},
+            "hand_on_object_N": {k: {"normal_max": np.round(f[:, 0], 1).tolist(), "vertical_min": np.round(f[:, 1], 1).tolist()}
+                                 for k, f in force.items()}}
 
 
 def diagnose(cfg, processed, squeeze: float = 0.0) -> dict:

@@ -52,3 +52,31 @@ def test_squeeze_closes_only_the_flexion_joints_of_the_holding_hand_while_it_hol
                  ("0.0", "4.0", "8.0", "12.0")]
     assert len(left_flex) == 12 and np.all(res[5:12][:, left_flex] == 0.25)
     assert res.sum() == 0.25 * 12 * 7  # nothing on the arms, the spread joints, the thumb's rotation, the right hand
+
+
+def test_hand_forces_sign_a_push_down_negative(sync_processed):
+    """The peg driven up into a right fingertip: a normal force, pushing the peg down (negative)."""
+    import mujoco
+
+    from demobot.diagnostics.prior_replay import hand_forces
+    from demobot.envs.build import make_env
+    from demobot.scene.info import is_collider
+
+    env = make_env(compose_config("+task=sync", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0"), 1,
+                   sync_processed)
+    env.reset()
+    m, d, info = env.sim.model, env.sim.datas[0], env.sim.info
+    assert all(f == [0.0, 0.0] for f in hand_forces(env).values())  # s0: no hand touches an object
+    tip = next(g for g in range(m.ngeom) if m.geom_bodyid[g] == info.robot("right").fingertip_bodies[0]
+               and is_collider(m, g))
+    peg = info.object("peg")
+    peg_geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == peg.body and is_collider(m, g)]
+    d.qpos[peg.qpos_adr:peg.qpos_adr + 3] = [*d.geom_xpos[tip][:2], d.geom_xpos[tip][2] - 0.15]  # top 5 cm below
+    mujoco.mj_forward(m, d)
+    gap = min(mujoco.mj_geomDistance(m, d, tip, g, 0.2, np.zeros(6)) for g in peg_geoms)
+    d.qpos[peg.qpos_adr + 2] += gap + 0.002  # straight up until the tip is 2 mm into its top ...
+    d.qvel[m.jnt_dofadr[m.body_jntadr[peg.body]] + 2] = 0.5  # ... and moving up into it, as if lifted from below
+    mujoco.mj_forward(m, d)
+    normal, vertical = hand_forces(env)["right/peg"]
+    assert normal > 0 and vertical < 0 and abs(vertical) <= normal + 1e-9
+    assert hand_forces(env)["left/base"] == [0.0, 0.0]
