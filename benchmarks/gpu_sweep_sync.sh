@@ -18,17 +18,32 @@ mkdir -p "$S" "${OUT:-/tmp/out}"
 pack() { tar czf "${OUT:-/tmp/out}/sweep_phase$PHASE.tgz" -C "$S" --exclude='*.pt' --exclude='policy' . ; }
 common=(+task=sync sim=$SIM device=$DEVICE scene_file=.bench/train_sync_scene.pkl train.processed=.bench/processed_sync
         hydra.output_subdir=null eval.video=false eval.episodes="$EPISODES")
+prior_only() {  # the prior's replay for one seed (it does not train)
+  python3 -m demobot "${common[@]}" stage=eval ablation=prior_only seed=$1 hydra.run.dir="$S/sync/prior_only/seed$1" \
+    > "$S/prior_only_seed$1.log" 2>&1
+  tail -2 "$S/prior_only_seed$1.log"
+}
 if [ "$PHASE" = 1 ]; then
   python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl
   nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$S/card.txt"
   git log -1 --format='%H %cd' > "$S/commit.txt" 2>/dev/null || true
+  # a Warp kernel cache brought back from an earlier machine (WARPCACHE=1 below) skips most of the compile
+  if ls .bench/warpcache.txz.part* >/dev/null 2>&1; then
+    mkdir -p ~/.cache/warp && cat .bench/warpcache.txz.part* | tar xJf - -C ~/.cache/warp && echo "warp cache restored"
+  fi
   # one process first: it compiles the Warp kernels into ~/.cache/warp, which every later job then loads
-  for s in $SEEDS; do
-    python3 -m demobot "${common[@]}" stage=eval ablation=prior_only seed=$s hydra.run.dir="$S/sync/prior_only/seed$s" \
-      > "$S/prior_only_seed$s.log" 2>&1
-    tail -2 "$S/prior_only_seed$s.log"
-  done
+  first=${SEEDS%% *}; prior_only "$first"
   pack
+  # issue 2's physics-only rows, alone on the GPU before the sweep starts (PRIM=1)
+  if [ "${PRIM:-0}" = 1 ]; then
+    timeout "${PRIM_S:-120}" python3 benchmarks/sim_throughput.py --scene .bench/sync_scene.pkl --backends mujoco_warp \
+      --worlds "${PRIM_WORLDS:-16384,65536,32768}" --seconds 2 --out "${OUT:-/tmp/out}/prim" 2>&1 | tail -8
+  fi
+  # the compiled kernels for the next fresh machine (files of at most 15 MB come back through $OUT)
+  if [ "${WARPCACHE:-0}" = 1 ]; then
+    tar cJf - -C ~/.cache/warp . | split -b 15M - "${OUT:-/tmp/out}/warpcache.txz.part" &
+  fi
+  for s in ${SEEDS#"$first"}; do prior_only "$s" & done  # beside the training below
 fi
 t0=$(date +%s)
 for a in $ABLATIONS; do

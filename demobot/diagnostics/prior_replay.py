@@ -12,7 +12,9 @@ Measurements, each about one link of the chain demo -> prior -> simulation:
 - ``replay``: the prior executed through the actuator on CPU MuJoCo, zero residual, demo indexed by
   global time: the arms' tracking error, each object's highest lift above its start, and the force of
   each hand on the object it holds (``hand_on_object_N``, per 10-frame block: the largest summed normal
-  force and the most negative net vertical force; a hand that presses the object down shows < 0).
+  force and the most negative net vertical force; a hand that presses the object down shows < 0), and
+  how far each object has been moved (``object_moved_mm``, per 10-frame block: its keypoints' largest
+  displacement from their start; non-zero before the demo grasps it = the hand knocked it).
 - ``replay_squeeze`` (with ``--squeeze=RAD``): the same with RAD added to every flexion joint of a hand
   while the demo holds its object: whether a residual inside the clip (0.25 rad) can hold and lift it.
 """
@@ -118,11 +120,13 @@ def replay(env, residual: torch.Tensor | None = None) -> dict:
     env.reset()
     arm = torch.cat([torch.as_tensor(r.actuator_ids[:r.n_arm]) for r in env.sim.info.robots])
     zero = torch.zeros(1, env.nu)
-    start = {o: float(env.reader.read().kp[o][0, :, 2].min()) for o in env.reader.objects}
+    kp0 = {o: k[0].clone() for o, k in env.reader.read().kp.items()}
+    start = {o: float(kp0[o][:, 2].min()) for o in env.reader.objects}
     lift = dict.fromkeys(start, 0.0)
     err = []
     blocks = -(-int(round(env.prior.duration * env.prior.fps)) // 10) + 1
     force = {k: np.zeros((blocks, 2)) for k in hand_forces(env)}
+    moved = {o: np.zeros(blocks) for o in kp0}
     for _ in range(int(env.prior.duration / env.dt)):
         frame = int(float(env.sim.get("time")[0]) * env.prior.fps)
         delta = zero
@@ -132,9 +136,10 @@ def replay(env, residual: torch.Tensor | None = None) -> dict:
         env.sim.step(env.cfg.decimation, env.c.actuator.control(target, qd_des))
         rd = env.reader.read()
         err.append(float((rd.q - target).abs()[0, arm].max()))
+        b = min(frame // 10, blocks - 1)
         for o in lift:
             lift[o] = max(lift[o], float(rd.kp[o][0, :, 2].min()) - start[o])
-        b = min(frame // 10, blocks - 1)
+            moved[o][b] = max(moved[o][b], float((rd.kp[o][0] - kp0[o]).norm(dim=-1).max()))
         for k, (normal, vertical) in hand_forces(env).items():
             force[k][b] = max(force[k][b, 0], normal), min(force[k][b, 1], vertical)
     err = np.asarray(err)
@@ -142,7 +147,8 @@ def replay(env, residual: torch.Tensor | None = None) -> dict:
                                      "max": round(float(err.max()), 4)},
             "object_max_lift_m": {o: round(v, 4) for o, v in lift.items()},
             "hand_on_object_N": {k: {"normal_max": np.round(f[:, 0], 1).tolist(), "vertical_min": np.round(f[:, 1], 1).tolist()}
-                                 for k, f in force.items()}}
+                                 for k, f in force.items()},
+            "object_moved_mm": {o: np.round(1e3 * v).astype(int).tolist() for o, v in moved.items()}}
 
 
 def diagnose(cfg, processed, squeeze: float = 0.0) -> dict:

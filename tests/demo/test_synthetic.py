@@ -101,3 +101,25 @@ def test_a_grasp_whose_thumb_axis_runs_along_the_held_part_is_flagged(caplog):
         assert not _check_straddle("base", held, along_x, 0.05)
         assert _check_straddle("base", held, along_y, 0.05)
     assert "thumb and fingers will not oppose" in caplog.text
+
+
+def test_the_palm_clears_the_part_under_it_not_its_far_end():
+    """A pitched grasp of a long bar along the fingers: the palm ends ``gap`` above the bar beneath it; the
+    bar's far end behind the wrist, which the whole-part rule cleared, no longer lifts the hand (it lifted
+    async's base grasp 1.8 cm and put the thumb on the block's top: docs/results/learning_log.md)."""
+    import numpy as np
+    import trimesh
+
+    from demobot.demo.synthetic.motion import _frame_from, _palm_lift
+
+    bar = trimesh.creation.box([0.05, 0.40, 0.05])  # centred at 0: top face at z = 0.025, ends at y = +-0.2
+    surface = trimesh.sample.sample_surface_even(bar, 20000, seed=0)[0]
+    R = _frame_from([0, -0.87, -0.5], [0, -0.5, -0.87])  # fingers along -y, pitched 30 deg down
+    palm = np.array([0.0, 0.0, 0.02])  # 5 mm inside the top face
+    lift = _palm_lift(surface, palm, R, gap=0.015)
+    back = R[:, 2]
+    under = surface[np.abs((surface - palm) @ R[:, 0]) <= 0.06]
+    assert np.isclose(np.max((under - (palm + back * lift)) @ back), -0.015, atol=2e-3)  # gap above the part under it
+    whole_part = np.max(surface @ back) + 0.015 - palm @ back  # the old rule: the bar's far top edge
+    assert whole_part > lift + 0.05
+    assert _palm_lift(surface, palm + back * 0.1, R, gap=0.015) == 0.0  # already clear: not moved

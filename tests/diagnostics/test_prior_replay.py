@@ -36,6 +36,10 @@ def test_diagnose_reports_every_part(sync_processed):
         assert set(rep[key]) == {"left", "right"} and all(len(v) == n_blocks for v in rep[key].values())
     assert 0 < rep["replay"]["arm_tracking_err_rad"]["mean"] < 0.1
     assert set(rep["replay"]["object_max_lift_m"]) == {"base", "peg"}
+    moved = rep["replay"]["object_moved_mm"]
+    for o, lift in rep["replay"]["object_max_lift_m"].items():
+        assert len(moved[o]) >= n_blocks and moved[o][0] <= 1  # resting at the start ...
+        assert max(moved[o]) >= 1e3 * lift - 1  # ... and a lifted keypoint has moved at least that far
 
 
 def test_squeeze_closes_only_the_flexion_joints_of_the_holding_hand_while_it_holds(sync_processed):

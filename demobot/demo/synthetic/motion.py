@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import torch
+import trimesh
 from scipy.spatial.transform import Rotation, Slerp
 
 from demobot.demo.format import Keyframe
@@ -128,6 +129,33 @@ def _held_vertices(asset, point: np.ndarray, reach: float = 0.06) -> np.ndarray:
     return np.concatenate(near) if near else asset.visual.vertices
 
 
+def _held_surface(asset, point: np.ndarray, reach: float = 0.06, spacing: float = 0.004) -> np.ndarray:
+    """Points ~``spacing`` apart on the surface of the held pieces (see :func:`_held_vertices`)."""
+    near = [p for p in asset.pieces if np.linalg.norm(np.clip(point, p.bounds[0], p.bounds[1]) - point) <= reach]
+    pts = [trimesh.sample.sample_surface_even(p, max(64, int(p.area / spacing ** 2)), seed=0)[0] for p in near]
+    return np.concatenate(pts) if pts else asset.visual.vertices
+
+
+def _under_palm(points: np.ndarray, palm_centre: np.ndarray, R_oh: np.ndarray,
+                half: tuple = (0.06, 0.05)) -> np.ndarray:
+    """The points within the palm's footprint (``half`` = half its length along the fingers and its width,
+    a person's palm and finger bases), seen along the palm normal. The palm must clear these, not the held
+    part's far end: with a pitched grasp of the sync tab along the fingers, its end behind the wrist lifted
+    the whole hand 3 cm, and the thumb and fingers closed above the tab (docs/results/learning_log.md)."""
+    rel = (points - palm_centre) @ R_oh[:, :2]
+    return points[(np.abs(rel[:, 0]) <= half[0]) & (np.abs(rel[:, 1]) <= half[1])]
+
+
+def _palm_lift(surface: np.ndarray, palm_centre: np.ndarray, R_oh: np.ndarray, gap: float) -> float:
+    """How far to move the hand along the back of the hand (>= 0) so the palm is ``gap`` clear of the held
+    surface points under it (object frame)."""
+    under = _under_palm(surface, palm_centre, R_oh)
+    if not len(under):
+        return 0.0
+    back = R_oh[:, 2]
+    return max(0.0, float(np.max(under @ back)) + gap - float(palm_centre @ back))
+
+
 def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
     """Per-frame motion of both hands and every object; ``assets``: object name -> ObjectAsset."""
     fps = script.fps
@@ -157,11 +185,9 @@ def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
         R_oh = _frame_from(g.get("fingers", [1, 0, 0]), g.get("palm", [0, 0, -1]))
         _check_straddle(o.name, held, R_oh, width)
         t_oh = point - R_oh @ centre
-        # keep the palm out of the object: its centre lies a gap beyond the held part along the back of the hand
-        back = R_oh[:, 2]
-        palm_centre = t_oh + R_oh @ _PALM_CENTRE
-        need = float(np.max(held @ back)) + script.palm_gap - float(palm_centre @ back)
-        grasp[o.name] = (closure, pose_matrix(R_oh, t_oh + back * max(0.0, need)))
+        # keep the palm out of the object: a gap beyond the held part under it, along the back of the hand
+        lift = _palm_lift(_held_surface(a, point), t_oh + R_oh @ _PALM_CENTRE, R_oh, script.palm_gap)
+        grasp[o.name] = (closure, pose_matrix(R_oh, t_oh + R_oh[:, 2] * lift))
     holds = []  # [object, side, T_hand_object, first frame, last frame]
     open_hold = {}
 
