@@ -5,6 +5,7 @@
 # Runs ON the GPU machine from the project root, after shared/device/README.md's two staging runs
 # (.whl/s2/install.sh). Carried in: .bench/train_sync_scene.pkl, .bench/processed_sync/, .whl/s3 (tqdm).
 # Each phase fits one 10-minute command; PHASE=2 resumes every job of PHASE=1 on the same warm machine.
+# EVAL=0 skips the evaluation after training (a phase 1 that leaves room for the compile and PRIM=1).
 # Results: $OUT/sweep_phase$PHASE.tgz (metrics.csv, train_summary.json, eval.json per job, no checkpoints),
 # readable by `python -m demobot.report <unpacked folder>` (layout <sweep>/sync/<ablation>/seed<N>/).
 set -uo pipefail
@@ -58,6 +59,7 @@ done
 wait
 echo "trained $(echo $ABLATIONS | wc -w) ablations x $(echo $SEEDS | wc -w) seeds in $(( $(date +%s) - t0 )) s"
 pack
+[ "${EVAL:-1}" = 1 ] || { echo "EVAL=0: no eval this phase"; ls "$S"/sync/*/*; exit 0; }
 for a in $ABLATIONS; do
   for s in $SEEDS; do
     d="$S/sync/$a/seed$s"
