@@ -9,8 +9,7 @@
 # Results: $OUT/sweep_phase$PHASE.tgz (metrics.csv, train_summary.json, eval.json per job, no checkpoints),
 # readable by `python -m demobot.report <unpacked folder>` (layout <sweep>/sync/<ablation>/seed<N>/).
 set -uo pipefail
-export PYTHONPATH=/tmp/site:$PWD PYTHONUNBUFFERED=1
-SIM=${SIM:-mujoco_warp}; DEVICE=${DEVICE:-cuda}
+source benchmarks/gpu_common.sh
 PHASE=${PHASE:-1}; N=${N:-1024}; TRAIN_S=${TRAIN_S:-300}; EPISODES=${EPISODES:-256}
 SEEDS=${SEEDS:-"0 1 2"}
 ABLATIONS=${ABLATIONS:-"none no_prior no_clip no_pregrasp no_segment no_reset"}  # rl_only = no_prior (conf/ablation)
@@ -28,10 +27,7 @@ if [ "$PHASE" = 1 ]; then
   python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl
   nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$S/card.txt"
   git log -1 --format='%H %cd' > "$S/commit.txt" 2>/dev/null || true
-  # a Warp kernel cache brought back from an earlier machine (WARPCACHE=1 below) skips most of the compile
-  if ls .bench/warpcache.txz.part* >/dev/null 2>&1; then
-    mkdir -p ~/.cache/warp && cat .bench/warpcache.txz.part* | tar xJf - -C ~/.cache/warp && echo "warp cache restored"
-  fi
+  restore_warp_cache
   # one process first: it compiles the Warp kernels into ~/.cache/warp, which every later job then loads
   first=${SEEDS%% *}; prior_only "$first"
   pack

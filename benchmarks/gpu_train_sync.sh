@@ -7,8 +7,7 @@
 #            TRAIN_S seconds, eval
 #   PHASE=2: train for TRAIN_S more seconds (resuming phase 1), eval; each phase packs its results into $OUT
 set -uo pipefail
-export PYTHONPATH=/tmp/site:$PWD PYTHONUNBUFFERED=1
-SIM=${SIM:-mujoco_warp}; DEVICE=${DEVICE:-cuda}
+source benchmarks/gpu_common.sh
 PHASE=${PHASE:-1}; N=${N:-4096}; TRAIN_S=${TRAIN_S:-300}; EPISODES=${EPISODES:-512}
 R=/tmp/runs
 mkdir -p "$R" "${OUT:-/tmp/out}"
@@ -18,6 +17,7 @@ common=(+task=sync sim=$SIM device=$DEVICE scene_file=.bench/train_sync_scene.pk
         hydra.output_subdir=null)
 if [ "$PHASE" = 1 ]; then
   python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl
+  restore_warp_cache
   nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$R/card.txt"
   # the prior's replay runs beside the training (another process on the same GPU), not before it
   python3 -m demobot "${common[@]}" stage=eval ablation=prior_only eval.episodes="$EPISODES" eval.video=false \

@@ -1,0 +1,14 @@
+# Sourced by benchmarks/gpu_*.sh on the GPU machine (from the project root, after the staging runs of
+# ../shared/device/README.md): the environment every GPU script needs, and the Warp kernel cache.
+export PYTHONPATH=/tmp/site:$PWD PYTHONUNBUFFERED=1
+SIM=${SIM:-mujoco_warp}; DEVICE=${DEVICE:-cuda}
+
+# The kernel cache built without a GPU by benchmarks/warp_cuda_cache.py (or brought back from an earlier
+# machine by WARPCACHE=1 of gpu_sweep_sync.sh), carried in as .bench/warpcache.txz.part*: a fresh machine
+# then skips the ~3-minute compile for every module whose hash matches.
+restore_warp_cache() {
+  if ls .bench/warpcache.txz.part* >/dev/null 2>&1; then
+    mkdir -p ~/.cache/warp && cat .bench/warpcache.txz.part* | tar xJf - -C ~/.cache/warp \
+      && echo "warp cache restored: $(ls ~/.cache/warp/*/ | wc -l) entries"
+  fi
+}
