@@ -3,7 +3,7 @@
 export PYTHONPATH=/tmp/site:$PWD PYTHONUNBUFFERED=1
 SIM=${SIM:-mujoco_warp}; DEVICE=${DEVICE:-cuda}
 
-# The kernel cache built without a GPU by benchmarks/warp_cuda_cache.py (or brought back from an earlier
+# The kernel cache built without a GPU by scripts/warp_cuda_cache.py (or brought back from an earlier
 # machine by WARPCACHE=1 of gpu_sweep_sync.sh), carried in as .bench/warpcache.txz.part*: a fresh machine
 # then skips the ~3-minute compile for every module whose hash matches.
 restore_warp_cache() {

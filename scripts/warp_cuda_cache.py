@@ -1,6 +1,6 @@
 """Build the GPU machine's Warp kernel cache here, on a machine without a GPU.
 
-    python benchmarks/warp_cuda_cache.py --scene .bench/train_sync_scene.pkl --processed .bench/processed_sync \
+    python scripts/warp_cuda_cache.py --scene .bench/train_sync_scene.pkl --processed .bench/processed_sync \
         --out .bench/warpcache
 
 A fresh GPU machine spends about 3 minutes of its device time compiling MuJoCo Warp's kernels before the
