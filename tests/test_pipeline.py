@@ -85,6 +85,10 @@ def test_rerun_reuses_the_cached_artifact_and_wrong_task_is_refused(processed):
     assert json.loads((tmp / "run" / "summary.json").read_text())["cached"]
     with pytest.raises(ArtifactError, match="processed for task 'sync', not 'async'"):
         load_processed(summary["process"]["artifact"], task="async")
+    # the demo folder no longer matches the task's script (here: a longer final hold): refused, not reused
+    stale = [a.replace("stage=all", "stage=process").replace("hold: 0.1", "hold: 0.2") for a in args]
+    p = subprocess.run(stale, cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode != 0 and "generated from another demo script of task 'sync'" in p.stderr
 
 
 def test_stage_all_trains_checkpoints_evaluates_renders_and_exports(processed):

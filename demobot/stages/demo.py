@@ -18,13 +18,18 @@ def _script_hash(task, demo_cfg: dict) -> str:
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
+def script_hash(cfg, task) -> tuple[dict, str]:
+    """The task's demo script (its ``demo`` section with ``demo.script_overrides``) and its hash."""
+    demo_cfg = {**task.demo, **as_dict(cfg.demo.get("script_overrides") or {})}
+    return demo_cfg, _script_hash(task, demo_cfg)
+
+
 def run_demo(cfg, run_dir: Path) -> dict:
     task = build_task(cfg)
     if not task.demo:
         raise ConfigError(f"task '{task.task_name}' has no 'demo' section: nothing to generate")
     out = Path(cfg.demo.dir)
-    demo_cfg = {**task.demo, **as_dict(cfg.demo.get("script_overrides") or {})}
-    h = _script_hash(task, demo_cfg)
+    demo_cfg, h = script_hash(cfg, task)
     with folder_lock(out):  # the cache check must see what a concurrent job is writing: inside the lock
         cached = False
         if out.exists() and not cfg.demo.overwrite:

@@ -43,6 +43,15 @@ def run_process(cfg, run_dir: Path) -> dict:
     demo = open_demo(demo_dir)
     if demo.task and demo.task != task.task_name:
         raise DemoError(f"{demo_dir}: a demo of task '{demo.task}', not '{task.task_name}'")
+    if not cfg.process.demo_dir and task.demo and demo.meta.get("script_hash"):
+        # the synthetic demo's default folder outlives a change of the task's script (objects, grasps,
+        # layout): processing it would give a prior for the old task without saying so
+        from demobot.stages.demo import script_hash
+
+        if demo.meta["script_hash"] != script_hash(cfg, task)[1]:
+            raise DemoError(f"{demo_dir}: generated from another demo script of task '{task.task_name}' than the "
+                            f"current config; run `stage=demo` (or `stage=all`) to regenerate it, or set "
+                            f"process.demo_dir to process it anyway")
     configs = {k: as_dict(cfg[k]) for k in KINDS}
     settings = {"alignment": as_dict(cfg.alignment), "mano": as_dict(cfg.mano)}
     provenance = {"demo": str(demo_dir.resolve()), "demo_hash": hash_demo(demo), "plugins": configs, **settings,
