@@ -63,17 +63,10 @@ def main(argv=None) -> None:
     wp.init()
     t0 = time.perf_counter()
     step_env(args.scene, args.processed, args.task, args.steps)
-    from warp._src.context import user_modules
+    from demobot.sim.warp_cache import compile_for_gpu, loaded_modules
 
-    modules = [m for m in user_modules.values() if m.kernels]
-    done, failed = 0, []
-    for m in modules:
-        try:
-            wp.compile_aot_module(m, arch=args.arch, use_ptx=True)
-            wp.compile_aot_module(m, arch=args.arch, use_ptx=False)
-            done += 1
-        except Exception as e:  # a module without a compilable kernel (generic, no overload): the GPU compiles it
-            failed.append(f"{m.name}: {type(e).__name__}: {e}"[:200])
+    modules = loaded_modules()
+    done, failed = compile_for_gpu(modules, args.arch)
     print(f"compiled {done} of {len(modules)} modules for sm_{args.arch} (PTX + CUBIN) in "
           f"{time.perf_counter() - t0:.0f} s; {len(failed)} left to the GPU")
     for f in failed[:10]:
