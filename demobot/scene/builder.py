@@ -75,7 +75,8 @@ def _robot_spec(urdf: str, names: ChainNames, arm: str, hand: str, bit: int, cfg
         body.add_geom(name=f"{body.name}_collision", type=_GEOM_TYPE[prim.kind], pos=prim.pos, quat=prim.quat,
                       size=_geom_size(prim),
                       contype=bit, conaffinity=affinity, condim=3, friction=[1.0, 0.005, 0.0001],
-                      group=3, rgba=[0.9, 0.5, 0.2, 0.4])
+                      # without the meshes the colliders are the robot a default render (the eval video) shows
+                      group=3 if cfg.visual else 0, rgba=[0.9, 0.5, 0.2, 0.4 if cfg.visual else 1.0])
     if not cfg.visual:
         for m in list(rs.meshes):
             rs.delete(m)

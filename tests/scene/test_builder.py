@@ -76,3 +76,15 @@ def test_bad_physics_option_is_named():
                                  "physics": {"cone": "round"}})
     with pytest.raises(ConfigError, match="physics.cone"):
         build_scene(cfg)
+
+
+def test_without_meshes_the_robot_colliders_are_what_a_default_render_shows(sync_task, sync_scene):
+    """The training scenes (``visual=False``) drop the robot's meshes: their colliders must then be in a
+    geom group MuJoCo renders by default (0-2), or the eval video shows the objects without the robot."""
+    from demobot.scene.builder import build_scene
+
+    bare = build_scene(sync_task.scene_config(visual=False)).model
+    for m, shown in ((bare, True), (sync_scene.model, False)):
+        robot = [g for g in range(m.ngeom) if (m.geom_contype[g] or m.geom_conaffinity[g])
+                 and mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, int(m.geom_bodyid[g])).startswith(("left/", "right/"))]
+        assert robot and all((m.geom_group[g] <= 2) == shown for g in robot)
