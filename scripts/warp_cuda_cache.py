@@ -4,7 +4,7 @@
         --out .bench/warpcache
 
 A fresh GPU machine spends about 3 minutes of its device time compiling MuJoCo Warp's kernels before the
-first step (measured in sessions 4 and 5 on an H100). The kernels are generic code: this script steps the
+first step (session 4, on an H100; session 5 got no GPU machine). The kernels are generic code: this script steps the
 task's environment on the ``mujoco_warp`` backend with Warp's CPU device, which registers every module an
 environment step uses, then compiles each of them ahead of time (``warp.compile_aot_module``) for the
 GPU's architecture, as PTX and as CUBIN (Warp picks PTX when the driver is at least as new as its CUDA

@@ -118,21 +118,25 @@ def _check_straddle(name: str, held: np.ndarray, R_oh: np.ndarray, width: float,
     return True
 
 
-def _held_vertices(asset, point: np.ndarray, reach: float = 0.06) -> np.ndarray:
-    """Vertices of the object's pieces that come within ``reach`` of the grasp point: the part in the hand.
+def _held_pieces(asset, point: np.ndarray, reach: float = 0.06) -> list:
+    """The object's pieces that come within ``reach`` of the grasp point: the part in the hand.
 
     For a compact object that is all of it; for the sync base's tab it is the tab, so the closure fits the
     tab's width and the palm clears the tab, not the block beside it.
     """
-    near = [p.vertices for p in asset.pieces
-            if np.linalg.norm(np.clip(point, p.bounds[0], p.bounds[1]) - point) <= reach]
-    return np.concatenate(near) if near else asset.visual.vertices
+    return [p for p in asset.pieces if np.linalg.norm(np.clip(point, p.bounds[0], p.bounds[1]) - point) <= reach]
+
+
+def _held_vertices(asset, point: np.ndarray, reach: float = 0.06) -> np.ndarray:
+    """Vertices of the held pieces (:func:`_held_pieces`); the whole visual shape if none is near."""
+    near = _held_pieces(asset, point, reach)
+    return np.concatenate([p.vertices for p in near]) if near else asset.visual.vertices
 
 
 def _held_surface(asset, point: np.ndarray, reach: float = 0.06, spacing: float = 0.004) -> np.ndarray:
-    """Points ~``spacing`` apart on the surface of the held pieces (see :func:`_held_vertices`)."""
-    near = [p for p in asset.pieces if np.linalg.norm(np.clip(point, p.bounds[0], p.bounds[1]) - point) <= reach]
-    pts = [trimesh.sample.sample_surface_even(p, max(64, int(p.area / spacing ** 2)), seed=0)[0] for p in near]
+    """Points ~``spacing`` apart on the surface of the held pieces (:func:`_held_pieces`)."""
+    pts = [trimesh.sample.sample_surface_even(p, max(64, int(p.area / spacing ** 2)), seed=0)[0]
+           for p in _held_pieces(asset, point, reach)]
     return np.concatenate(pts) if pts else asset.visual.vertices
 
 
