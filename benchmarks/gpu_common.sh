@@ -12,3 +12,7 @@ restore_warp_cache() {
       && echo "warp cache restored: $(ls ~/.cache/warp/*/ | wc -l) entries"
   fi
 }
+
+# pack_warp_cache DIR PREFIX: DIR as PREFIXaa, PREFIXab, ... (xz tar in 15-MB pieces: a device call returns
+# files of at most 16 MB); restore_warp_cache reads them back. Also used by scripts/warp_cuda_cache.py.
+pack_warp_cache() { tar cJf - -C "$1" . | split -b 15M - "$2"; }

@@ -38,7 +38,7 @@ if [ "$PHASE" = 1 ]; then
   fi
   # the compiled kernels for the next fresh machine (files of at most 15 MB come back through $OUT)
   if [ "${WARPCACHE:-0}" = 1 ]; then
-    tar cJf - -C ~/.cache/warp . | split -b 15M - "${OUT:-/tmp/out}/warpcache.txz.part" &
+    pack_warp_cache ~/.cache/warp "${OUT:-/tmp/out}/warpcache.txz.part" &
   fi
   for s in ${SEEDS#"$first"}; do prior_only "$s" & done  # beside the training below
 fi

@@ -74,7 +74,8 @@ def main(argv=None) -> None:
     parts = f"{out}.txz.part"
     for old in out.parent.glob(out.name + ".txz.part*"):
         old.unlink()
-    subprocess.run(f"tar cJf - -C {out} . | split -b 15M - {parts}", shell=True, check=True)
+    common = Path(__file__).resolve().parents[1] / "benchmarks" / "gpu_common.sh"
+    subprocess.run(["bash", "-c", f'source "{common}" && pack_warp_cache "$0" "$1"', str(out), parts], check=True)
     sizes = [p.stat().st_size for p in sorted(out.parent.glob(out.name + ".txz.part*"))]
     print(f"wrote {len(sizes)} part(s), {sum(sizes) / 2**20:.1f} MiB: {parts}*")
 
