@@ -40,7 +40,7 @@ class DCMotor(Actuator):
         mask = None if world_ids is None else world_mask(world_ids, self.num_worlds, self.device)[:, None]
         for k, (lo, hi) in self.ranges.items():
             value = lo + (hi - lo) * rand(self.num_worlds, len(self.kp), generator=self.generator, device=self.device)
-            self.params[k] = value if mask is None else torch.where(mask, value, self.params[k])
+            self.params[k].copy_(value if mask is None else torch.where(mask, value, self.params[k]))  # in place
 
     def torque(self, q, qd, q_des, qd_des=None):
         p = self.params

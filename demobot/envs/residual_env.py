@@ -62,7 +62,7 @@ class ResidualEnv(EnvBase):
         self.ep_return = torch.zeros(self.n, **z)
         self.ep_len = torch.zeros(self.n, dtype=torch.long, **z)
         self.success = torch.zeros(self.n, dtype=torch.bool, **z)
-        self.stats = EpisodeStats(list(comps.rewards.terms), dev)
+        self.stats = EpisodeStats(list(comps.rewards.terms), dev, self.n)
         # s0: the robots stand at the prior's first frame, so a_demo starts where they are
         comps.reset.set_robot_start(self.reader.qpos_adr, self.prior.q[0])
         self.obs_layout = self._layout(S)
@@ -189,14 +189,15 @@ class ResidualEnv(EnvBase):
         failed = torch.where(self.success, -1, self.seg)
         start = self.c.reset.reset(self.sim, mask, failed_segment=failed).to(self.device)
         self.c.actuator.resample(mask)
-        self.seg = torch.where(mask, start, self.seg)
-        self.start_seg = torch.where(mask, start, self.start_seg)
-        zero = torch.zeros((), device=self.device)
-        self.seg_t = torch.where(mask, zero, self.seg_t)
-        self.first_hit = torch.where(mask.unsqueeze(1), -1.0, self.first_hit)
-        self.ep_return = torch.where(mask, zero, self.ep_return)
-        self.ep_len = torch.where(mask, 0, self.ep_len)
-        self.success = self.success & ~mask
+        # the episode state is written in place (copy_), never reassigned: a captured CUDA graph of the
+        # step reads and writes these same buffers on every replay (tests/envs/test_in_place_state.py)
+        self.seg.copy_(torch.where(mask, start, self.seg))
+        self.start_seg.copy_(torch.where(mask, start, self.start_seg))
+        self.seg_t.masked_fill_(mask, 0.0)
+        self.first_hit.masked_fill_(mask.unsqueeze(1), -1.0)
+        self.ep_return.masked_fill_(mask, 0.0)
+        self.ep_len.masked_fill_(mask, 0)
+        self.success.masked_fill_(mask, False)
 
     # --- step --------------------------------------------------------------------------------------
     def _step(self, tensordict):
@@ -205,12 +206,12 @@ class ResidualEnv(EnvBase):
         nan, overflow = self.sim.nan(), self.sim.overflow()
         fault = nan | overflow
         rd = self.reader.read()
-        seg, th = self.seg, self.thresholds()
+        seg, th = self.seg.clone(), self.thresholds()  # this step's segment; self.seg advances in place below
         pq = self.subgoals.quantities(rd, seg)
         done_seg, hit = self.subgoals.reached(pq, seg, th)
-        self.seg_t = self.seg_t + self.dt
+        self.seg_t.add_(self.dt)
         t = self._clock()
-        self.first_hit = torch.where(hit & (self.first_hit < 0), t.unsqueeze(1), self.first_hit)
+        self.first_hit.copy_(torch.where(hit & (self.first_hit < 0), t.unsqueeze(1), self.first_hit))
         events = {"segment_success": done_seg}
         if self.sync:
             hits = torch.where(self.subgoals.active[seg], self.first_hit, float("nan"))
@@ -226,9 +227,9 @@ class ResidualEnv(EnvBase):
         success = done_seg & last & ~fault
         advance = done_seg & ~last & ~fault
         self.c.reset.record_success(self.sim, advance, seg)  # masked: no test of advance.any() on the host
-        self.seg = torch.where(advance, seg + 1, seg)
-        self.seg_t = torch.where(advance, torch.zeros((), device=self.device), self.seg_t)
-        self.first_hit = torch.where(advance.unsqueeze(1), -1.0, self.first_hit)
+        self.seg.add_(advance.long())
+        self.seg_t.masked_fill_(advance, 0.0)
+        self.first_hit.masked_fill_(advance.unsqueeze(1), -1.0)
         kp_low = torch.stack([rd.kp[o][..., 2].min(-1).values for o in self.reader.objects], 1)
         fell = (kp_low < self.subgoals.table_top - self.cfg.fall_height).any(1)
         dropped = self.subgoals.dropped(pq, seg, self.cfg.drop_height) & ~done_seg
@@ -238,7 +239,7 @@ class ResidualEnv(EnvBase):
             timeout = self.sim.get("time").float() > self.episode_timeout
         terminated = success | fault | fell | dropped
         truncated = timeout & ~terminated
-        self.success = success
+        self.success.copy_(success)
         self.ep_return += reward
         self.ep_len += 1
         done = terminated | truncated
@@ -255,8 +256,9 @@ class ResidualEnv(EnvBase):
     def state_dict(self) -> dict:
         return {"sim": {f: getattr(self.sim.snapshot(), f).cpu() for f in ("qpos", "qvel", "act", "ctrl",
                                                                           "qacc_warmstart", "time")},
-                "episode": {k: getattr(self, k).cpu() for k in _EPISODE_FIELDS},
-                "actuator": {k: v.cpu() for k, v in self.c.actuator.state_dict().items()},
+                # copies: the state is updated in place, and .cpu() of a CPU tensor is the tensor itself
+                "episode": {k: getattr(self, k).to("cpu", copy=True) for k in _EPISODE_FIELDS},
+                "actuator": {k: v.to("cpu", copy=True) for k, v in self.c.actuator.state_dict().items()},
                 "reset": self.c.reset.state_dict(),
                 "curricula": {k: c.state_dict() for k, c in self.c.curricula.items()},
                 "generator": self.c.generator.get_state()}
@@ -266,7 +268,7 @@ class ResidualEnv(EnvBase):
 
         self.sim.restore(SimState(**{k: v.to(self.device) for k, v in state["sim"].items()}))
         for k in _EPISODE_FIELDS:
-            setattr(self, k, state["episode"][k].to(self.device))
+            getattr(self, k).copy_(state["episode"][k])
         self.c.actuator.load_state_dict({k: v.to(self.device) for k, v in state["actuator"].items()})
         self.c.reset.load_state_dict(state["reset"])
         for k, c in self.c.curricula.items():
@@ -278,26 +280,47 @@ _EPISODE_FIELDS = ("seg", "seg_t", "start_seg", "first_hit", "ep_return", "ep_le
 
 
 class EpisodeStats:
-    """What the trainer logs: per-step reward terms and faults, and each finished episode's outcome."""
+    """What the trainer logs: per-step reward terms and faults, and each finished episode's outcome.
 
-    def __init__(self, terms: list[str], device):
-        self.terms, self.device = terms, device
-        self.clear()
+    Everything a step writes stays on the device in fixed buffers, updated in place: sums, and a ring of
+    ``capacity`` steps of every world's episode outcome with its done mask (which ended episodes are
+    selected, ``v[done]``, is known only on the device). The host counts the steps (:meth:`count_step`)
+    and reads the ring when :attr:`finished` is asked for or when the ring is full: one host sync per
+    read, not per step. A CUDA graph of the step replays the device writes; its launcher calls
+    :meth:`count_step` after each replay."""
 
-    def clear(self):
+    _OUTCOMES = (("subgoals", torch.long), ("start", torch.long), ("success", torch.bool), ("return", torch.float32),
+                 ("length", torch.long), ("dropped", torch.bool), ("timeout", torch.bool))
+
+    def __init__(self, terms: list[str], device, num_worlds: int = 1, capacity: int = 64):
+        self.terms, self.device, self.capacity = terms, device, int(capacity)
         z = lambda: torch.zeros((), device=self.device)  # noqa: E731
-        self.steps = 0
         self.reward = z()
         self.term_sums = {k: z() for k in self.terms}
         self.faults, self.overflow, self.nan = z(), z(), z()
         self.goal_ok, self.goal_fail = z(), z()
+        K, N = self.capacity, int(num_worlds)
+        self._ring_done = torch.zeros(K, N, dtype=torch.bool, device=device)
+        self._ring = {k: torch.zeros(K, N, dtype=t, device=device) for k, t in self._OUTCOMES}
+        self._slot = torch.zeros(1, dtype=torch.long, device=device)  # the next ring row (device side)
+        self._start, self._n = 0, 0  # host side: the oldest unread row and how many are unread
+        self.host_counting = True  # False while a graph of the step is captured (its launcher counts)
+        self.clear()
+
+    def _sums(self) -> list[torch.Tensor]:
+        return [self.reward, *self.term_sums.values(), self.faults, self.overflow, self.nan, self.goal_ok, self.goal_fail]
+
+    def clear(self):
+        """Zero the sums in place and drop what the ring holds unread."""
+        self.steps = 0
+        for v in self._sums():
+            v.zero_()
+        self._start, self._n = (self._start + self._n) % self.capacity, 0
         self._finished: list[dict] = []
-        self._pending: list[tuple[torch.Tensor, dict]] = []  # (done mask, values) per step, on the device
 
     def step(self, reward, parts, fault, overflow, nan, goal_ok, goal_fail):
         self.goal_ok += goal_ok.sum()
         self.goal_fail += goal_fail.sum()
-        self.steps += reward.numel()
         self.reward += reward.sum()
         for k, v in parts.items():
             self.term_sums[k] += v.sum()
@@ -306,22 +329,38 @@ class EpisodeStats:
         self.nan += nan.sum()
 
     def episodes(self, done, subgoals, start, success, ret, length, dropped, timeout):
-        """Keep this step's outcomes of every world and its done mask: selecting the ended episodes
-        (``v[done]``, a size known only on the device) waits until :attr:`finished` is read."""
-        world = torch.arange(done.numel(), device=done.device)
-        self._pending.append((done.clone(), {k: v.clone() for k, v in (
-            ("world", world), ("subgoals", subgoals), ("start", start), ("success", success), ("return", ret),
-            ("length", length), ("dropped", dropped), ("timeout", timeout))}))
+        """Write this step's outcome of every world and its done mask into the ring's next row."""
+        row = self._slot
+        self._ring_done.index_copy_(0, row, done.reshape(1, -1))
+        for (k, t), v in zip(self._OUTCOMES, (subgoals, start, success, ret, length, dropped, timeout)):
+            self._ring[k].index_copy_(0, row, v.reshape(1, -1).to(t))
+        self._slot.copy_((row + 1) % self.capacity)
+        if self.host_counting:
+            self.count_step(done.numel())
+
+    def count_step(self, num_worlds: int) -> None:
+        """Host bookkeeping of one step: its env steps, and its ring row (read out before it is overwritten)."""
+        self.steps += num_worlds
+        self._n += 1
+        if self._n == self.capacity:
+            self._read()
+
+    def _read(self) -> None:
+        if not self._n:
+            return
+        rows = (torch.arange(self._n) + self._start) % self.capacity  # oldest first
+        done = self._ring_done[rows.to(self._ring_done.device)].cpu()
+        if done.any():
+            world = torch.arange(done.shape[1]).expand_as(done)
+            out = {"world": world[done]}
+            out.update({k: v[rows.to(v.device)].cpu()[done] for k, v in self._ring.items()})
+            self._finished.append(out)
+        self._start, self._n = (self._start + self._n) % self.capacity, 0
 
     @property
     def finished(self) -> list[dict]:
-        """Each step's ended episodes, on the CPU (one host sync per read, not per step)."""
-        if self._pending:  # stacked: one copy to the host per field, episodes in (step, world) order
-            done = torch.stack([d for d, _ in self._pending]).cpu()
-            if done.any():
-                keys = self._pending[0][1]
-                self._finished.append({k: torch.stack([v[k] for _, v in self._pending]).cpu()[done] for k in keys})
-            self._pending.clear()
+        """Each step's ended episodes, on the CPU, in (step, world) order."""
+        self._read()
         return self._finished
 
     def pop(self) -> dict:

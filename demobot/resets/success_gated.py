@@ -83,8 +83,10 @@ class SuccessGatedReset(ResetStrategy):
         return start
 
     def state_dict(self) -> dict:
-        return {"buffers": [None if b is None else {f: getattr(b, f).cpu() for f in STATE_FIELDS} for b in self.buffers],
-                "count": self.count.cpu(), "head": self.head.cpu()}
+        # copies: the buffers and counters are written in place (.cpu() of a CPU tensor is the tensor itself)
+        copy = lambda t: t.to("cpu", copy=True)  # noqa: E731
+        return {"buffers": [None if b is None else {f: copy(getattr(b, f)) for f in STATE_FIELDS} for b in self.buffers],
+                "count": copy(self.count), "head": copy(self.head)}
 
     def load_state_dict(self, state: dict) -> None:
         bufs = []
