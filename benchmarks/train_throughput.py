@@ -9,6 +9,11 @@ and ``sim.step`` alone, ``decimation`` substeps per control step), environment s
 resets) and training steps/s (one PPO iteration: 24 policy steps per world + the update). Then the
 same three on the CPU backend (``sim=mujoco``, one thread per core) for the ratio. Warm-up first;
 timed after ``torch.cuda.synchronize()``.
+
+``--cuda-graph``: each world count twice, the env calls launched one kernel at a time and replayed as
+CUDA graphs (``env.cuda_graph=true``, demobot/envs/step_graph.py), and a check that both give the same
+rollout: from one saved state, the same residuals for ``--check-steps`` steps, the largest observation
+difference and whether the done flags agree. ``--cpu-worlds 0`` skips the CPU backend.
 """
 from __future__ import annotations
 
@@ -30,7 +35,33 @@ def _sync(device):
         torch.cuda.synchronize()
 
 
-def measure(cfg_overrides: list[str], processed: str, n: int, steps: int, iterations: int) -> dict:
+def graph_check(env, steps: int) -> dict:
+    """The same rollout launched eagerly and replayed from graphs (after the warm-up that captured them)."""
+    dev = env.device
+    td = env.reset()
+    gen = torch.Generator(device="cpu").manual_seed(1)
+    actions = [(0.05 * torch.randn(env.n, env.nu, generator=gen)).to(dev) for _ in range(steps)]
+    state = env.state_dict()
+
+    def rollout(graph: bool):
+        env.load_state_dict(state)
+        env._step_call.enabled = env._reset_call.enabled = graph and dev.type == "cuda"  # CPU: both eager
+        out, t = [], td.clone()
+        for a in actions:
+            t["action"] = a
+            stepped, t = env.step_and_maybe_reset(t)
+            out.append((stepped["next", "observation"].clone(), stepped["next", "done"].clone()))
+        return out
+
+    eager, graph = rollout(False), rollout(True)
+    diff = max(float((e[0] - g[0]).abs().max()) for e, g in zip(eager, graph))
+    same_done = all(bool(torch.equal(e[1], g[1])) for e, g in zip(eager, graph))
+    return {"check_steps": steps, "max_obs_diff": diff, "done_flags_equal": same_done,
+            "graphs_captured": env._step_call.captures + env._reset_call.captures}
+
+
+def measure(cfg_overrides: list[str], processed: str, n: int, steps: int, iterations: int,
+            check_steps: int = 0) -> dict:
     from hydra import compose, initialize_config_dir
 
     from demobot import plugin_loader
@@ -65,6 +96,7 @@ def measure(cfg_overrides: list[str], processed: str, n: int, steps: int, iterat
         _, td = env.step_and_maybe_reset(td)
     _sync(dev)
     env_sps = n * steps / (time.perf_counter() - t0)
+    check = graph_check(env, check_steps) if check_steps and env.cfg.cuda_graph else {}
 
     import tempfile
 
@@ -75,8 +107,8 @@ def measure(cfg_overrides: list[str], processed: str, n: int, steps: int, iterat
         trainer.run(iterations=1 + iterations)
         _sync(dev)
         train_sps = n * trainer.ppo_cfg.num_steps_per_env * iterations / (time.perf_counter() - t0)
-    return {"worlds": n, "sim": env.sim.name, "device": str(dev), "physics_steps_per_s": physics,
-            "env_steps_per_s": env_sps, "train_steps_per_s": train_sps}
+    return {"worlds": n, "sim": env.sim.name, "device": str(dev), "cuda_graph": bool(env.cfg.cuda_graph),
+            "physics_steps_per_s": physics, "env_steps_per_s": env_sps, "train_steps_per_s": train_sps, **check}
 
 
 def main():
@@ -89,19 +121,29 @@ def main():
     ap.add_argument("--steps", type=int, default=50)
     ap.add_argument("--iterations", type=int, default=3)
     ap.add_argument("--out", default=None)
+    ap.add_argument("--cuda-graph", action="store_true", help="each world count eager and as CUDA graphs")
+    ap.add_argument("--check-steps", type=int, default=10)
     args = ap.parse_args()
     common = [f"scene_file={args.scene}"]
     gpu = "cuda" if torch.cuda.is_available() else "cpu"
     rows = []
+    modes = [False, True] if args.cuda_graph else [False]
     for n in [int(x) for x in args.worlds.split(",") if x]:
-        rows.append(measure(common + [f"sim={args.sim}", f"device={gpu}"], args.processed, n, args.steps,
-                            args.iterations))
-        print(json.dumps(rows[-1]), flush=True)
-    cpu = measure(common + ["sim=mujoco", "device=cpu"], args.processed, args.cpu_worlds, max(5, args.steps // 5), 1)
-    print(json.dumps(cpu), flush=True)
-    for r in rows:
-        for k in ("physics_steps_per_s", "env_steps_per_s", "train_steps_per_s"):
-            r[k.replace("_per_s", "_vs_cpu")] = r[k] / cpu[k]
+        for graph in modes:
+            rows.append(measure(common + [f"sim={args.sim}", f"device={gpu}", f"env.cuda_graph={graph}"],
+                                args.processed, n, args.steps, args.iterations, args.check_steps if graph else 0))
+            if graph:  # the ratio against the eager row measured just before, same process
+                for k in ("env_steps_per_s", "train_steps_per_s"):
+                    rows[-1][k.replace("_per_s", "_vs_eager")] = rows[-1][k] / rows[-2][k]
+            print(json.dumps(rows[-1]), flush=True)
+    cpu = None
+    if args.cpu_worlds:
+        cpu = measure(common + ["sim=mujoco", "device=cpu"], args.processed, args.cpu_worlds,
+                      max(5, args.steps // 5), 1)
+        print(json.dumps(cpu), flush=True)
+        for r in rows:
+            for k in ("physics_steps_per_s", "env_steps_per_s", "train_steps_per_s"):
+                r[k.replace("_per_s", "_vs_cpu")] = r[k] / cpu[k]
     card = torch.cuda.get_device_name(0) if torch.cuda.is_available() else platform.processor()
     result = {"card": card, "cpu_cores": os.cpu_count(), "cpu_backend": cpu, "rows": rows,
               "torch": torch.__version__}

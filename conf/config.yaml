@@ -37,6 +37,7 @@ env:                  # the residual-RL environment (demobot/envs/config.py)
   fall_height: 0.10   # m below the table top: the object left the table
   sync_window_s: 0.5  # B_sync window w
   velocity_feedforward: true  # the actuator's qd_des = the demo's velocity (false: 0, the arms lag the prior)
+  cuda_graph: false   # each env step and masked reset replayed as one CUDA graph (CUDA + mujoco_warp; demobot/envs/step_graph.py)
 
 train:                # stage `train`: residual PPO (demobot/rl/trainer.py)
   enabled: true       # ablation=prior_only turns it off

@@ -18,6 +18,7 @@ class EnvConfig:
     fall_height: float = 0.10  # m below the table top: the object left the table
     sync_window_s: float = 0.5  # B_sync: both hands' goal events this close in time
     velocity_feedforward: bool = True  # qd_des = the demo's velocity (actuator model eq.); false: qd_des = 0
+    cuda_graph: bool = False  # each step and masked reset replayed as one CUDA graph (CUDA only; step_graph.py)
     # method (ablation switches)
     motion_prior: bool = True
     residual_clip: float | None = 0.25

@@ -23,6 +23,7 @@ from demobot.envs.config import EnvConfig
 from demobot.envs.prior import MotionPrior
 from demobot.envs.readout import SceneReader
 from demobot.envs.rewards import pair_rewards
+from demobot.envs.step_graph import CapturedCall
 from demobot.envs.subgoals import GOAL, SubGoals
 from demobot.errors import ConfigError
 
@@ -65,6 +66,10 @@ class ResidualEnv(EnvBase):
         self.stats = EpisodeStats(list(comps.rewards.terms), dev, self.n)
         # s0: the robots stand at the prior's first frame, so a_demo starts where they are
         comps.reset.set_robot_start(self.reader.qpos_adr, self.prior.q[0])
+        self._step_call = CapturedCall(self._step_tensors, dev, comps.generator)
+        self._reset_call = CapturedCall(self._reset_tensors, dev, comps.generator)
+        self._step_call.enabled &= bool(cfg.cuda_graph)
+        self._reset_call.enabled &= bool(cfg.cuda_graph)
         self.obs_layout = self._layout(S)
         self.obs_dim = sum(k for _, k in self.obs_layout)
         self._make_specs()
@@ -170,12 +175,20 @@ class ResidualEnv(EnvBase):
 
     def reset_where(self, tensordict: TensorDict, done: torch.Tensor) -> TensorDict:
         """Reset the worlds of ``done`` [N] and put their first observation and cleared flags in ``tensordict``."""
-        self.reset_worlds(done)
+        obs, = self._reset_call(self._graph_key(), done, tensordict.get("observation"))
+        tensordict.set("observation", obs)
         d1 = done.unsqueeze(1)
-        tensordict.set("observation", torch.where(d1, self.observe(), tensordict.get("observation")))
         for k in ("done", "terminated", "truncated"):
             tensordict.set(k, tensordict.get(k) & ~d1)
         return tensordict
+
+    def _reset_tensors(self, done: torch.Tensor, obs: torch.Tensor) -> tuple[torch.Tensor]:
+        self.reset_worlds(done)
+        return (torch.where(done.unsqueeze(1), self.observe(), obs),)
+
+    def _graph_key(self) -> tuple:
+        """What a captured call bakes in as Python values (step_graph.py): the sub-goal thresholds."""
+        return tuple(sorted(self.thresholds().items()))
 
     def _reset_output(self) -> TensorDict:
         false = torch.zeros(self.n, 1, dtype=torch.bool, device=self.device)
@@ -201,7 +214,14 @@ class ResidualEnv(EnvBase):
 
     # --- step --------------------------------------------------------------------------------------
     def _step(self, tensordict):
-        target, qd_des = self.targets_and_velocity(tensordict.get("action"))
+        obs, reward, done, terminated, truncated = self._step_call(self._graph_key(), tensordict.get("action"))
+        self.stats.count_step(self.n)  # host bookkeeping: not part of a captured graph
+        return TensorDict({"observation": obs, "reward": reward, "done": done, "terminated": terminated,
+                           "truncated": truncated}, batch_size=self.batch_size, device=self.device)
+
+    def _step_tensors(self, action: torch.Tensor) -> tuple:
+        """The step's work on tensors alone (one CUDA graph with ``env.cuda_graph``)."""
+        target, qd_des = self.targets_and_velocity(action)
         self.sim.step(self.cfg.decimation, self.c.actuator.control(target, qd_des))
         nan, overflow = self.sim.nan(), self.sim.overflow()
         fault = nan | overflow
@@ -248,9 +268,8 @@ class ResidualEnv(EnvBase):
                         goal_ok=done_seg & in_goal & ~fault, goal_fail=done & ~success & ~done_seg & in_goal)
         self.stats.episodes(done, self.seg + success.long(), self.start_seg, success, self.ep_return,
                             self.ep_len, fell | dropped, truncated)
-        return TensorDict({"observation": self.observe(rd), "reward": reward.unsqueeze(1),
-                           "done": done.unsqueeze(1), "terminated": terminated.unsqueeze(1),
-                           "truncated": truncated.unsqueeze(1)}, batch_size=self.batch_size, device=self.device)
+        return (self.observe(rd), reward.unsqueeze(1), done.unsqueeze(1), terminated.unsqueeze(1),
+                truncated.unsqueeze(1))
 
     # --- state for checkpoints -----------------------------------------------------------------------
     def state_dict(self) -> dict:
@@ -284,10 +303,10 @@ class EpisodeStats:
 
     Everything a step writes stays on the device in fixed buffers, updated in place: sums, and a ring of
     ``capacity`` steps of every world's episode outcome with its done mask (which ended episodes are
-    selected, ``v[done]``, is known only on the device). The host counts the steps (:meth:`count_step`)
-    and reads the ring when :attr:`finished` is asked for or when the ring is full: one host sync per
-    read, not per step. A CUDA graph of the step replays the device writes; its launcher calls
-    :meth:`count_step` after each replay."""
+    selected, ``v[done]``, is known only on the device). The host counts the steps (:meth:`count_step`,
+    called by ``ResidualEnv._step`` after the step's device work, which a CUDA graph may replay) and reads
+    the ring when :attr:`finished` is asked for or when the ring is full: one host sync per read, not
+    per step."""
 
     _OUTCOMES = (("subgoals", torch.long), ("start", torch.long), ("success", torch.bool), ("return", torch.float32),
                  ("length", torch.long), ("dropped", torch.bool), ("timeout", torch.bool))
@@ -304,7 +323,6 @@ class EpisodeStats:
         self._ring = {k: torch.zeros(K, N, dtype=t, device=device) for k, t in self._OUTCOMES}
         self._slot = torch.zeros(1, dtype=torch.long, device=device)  # the next ring row (device side)
         self._start, self._n = 0, 0  # host side: the oldest unread row and how many are unread
-        self.host_counting = True  # False while a graph of the step is captured (its launcher counts)
         self.clear()
 
     def _sums(self) -> list[torch.Tensor]:
@@ -335,8 +353,6 @@ class EpisodeStats:
         for (k, t), v in zip(self._OUTCOMES, (subgoals, start, success, ret, length, dropped, timeout)):
             self._ring[k].index_copy_(0, row, v.reshape(1, -1).to(t))
         self._slot.copy_((row + 1) % self.capacity)
-        if self.host_counting:
-            self.count_step(done.numel())
 
     def count_step(self, num_worlds: int) -> None:
         """Host bookkeeping of one step: its env steps, and its ring row (read out before it is overwritten)."""

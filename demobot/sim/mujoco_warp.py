@@ -66,6 +66,11 @@ class MujocoWarpSim(BatchedSim):
             if self._stream is None:
                 fn()
                 return
+            if torch.cuda.is_current_stream_capturing():
+                # inside a CUDA graph of a whole env call (envs/step_graph.py), registered with Warp as an
+                # external capture: a graph launch is not allowed there, the kernels join it directly
+                fn()
+                return
             caller = torch.cuda.current_stream(self.device)
             self._torch_stream.wait_stream(caller)  # see the caller's writes (ctrl, qpos)
             with wp.ScopedStream(self._stream):
