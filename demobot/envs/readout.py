@@ -34,6 +34,7 @@ class SceneReader:
         self.tip_bodies = torch.as_tensor([list(r.fingertip_bodies) for r in info.robots], **lng)
         self.objects = [o.name for o in info.objects]
         self._obj = {o.name: o for o in info.objects}
+        self.keypoint_sites = {o.name: torch.as_tensor(o.keypoint_sites, **lng) for o in info.objects}
         self.surface_local = {o.name: torch.as_tensor(o.surface_points, dtype=torch.float32, device=dev)
                               for o in info.objects}
         self.num_keypoints = {o.name: len(o.keypoint_sites) for o in info.objects}
@@ -46,7 +47,7 @@ class SceneReader:
         kp, com, surface, vel = {}, {}, {}, {}
         for name, o in self._obj.items():
             pos, quat = xpos[:, o.body].float(), xquat[:, o.body].float()
-            kp[name] = sites[:, torch.as_tensor(o.keypoint_sites, device=sim.device)].float()
+            kp[name] = sites[:, self.keypoint_sites[name]].float()
             com[name] = xipos[:, o.body].float()
             surface[name] = quat_apply(quat[:, None], self.surface_local[name][None]) + pos[:, None]
             if o.dof_adr is None:

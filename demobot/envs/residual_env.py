@@ -70,6 +70,8 @@ class ResidualEnv(EnvBase):
         self._reset_call = CapturedCall(self._reset_tensors, dev, comps.generator)
         self._step_call.enabled &= bool(cfg.cuda_graph)
         self._reset_call.enabled &= bool(cfg.cuda_graph)
+        # made once: a tensor from Python data is a host-to-device copy, which a CUDA graph cannot hold
+        self._table_top_point = torch.tensor([0.0, 0.0, self.subgoals.table_top], device=dev)
         self.obs_layout = self._layout(S)
         self.obs_dim = sum(k for _, k in self.obs_layout)
         self._make_specs()
@@ -138,7 +140,7 @@ class ResidualEnv(EnvBase):
     # --- observation -----------------------------------------------------------------------------
     def observe(self, rd=None) -> torch.Tensor:
         rd = rd or self.reader.read()
-        top = torch.tensor([0.0, 0.0, self.subgoals.table_top], device=self.device)
+        top = self._table_top_point
         S = self.prior.num_segments
         onehot = torch.nn.functional.one_hot(self.seg, S).float()
         if self.cfg.temporal_segments:

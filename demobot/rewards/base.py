@@ -53,7 +53,9 @@ class RewardTerm:
 
     def __call__(self, ctx: RewardContext) -> torch.Tensor:
         """Scaled term, zero where the world's current stage is not one of ``stages``."""
-        active = self._mask.to(ctx.stage.device)[ctx.stage]
+        if self._mask.device != ctx.stage.device:  # once: a copy per step would be a host-to-device transfer
+            self._mask = self._mask.to(ctx.stage.device)
+        active = self._mask[ctx.stage]
         return torch.where(active, self.scale * self.value(ctx), torch.zeros((), device=ctx.stage.device))
 
 

@@ -2,9 +2,11 @@
 
 On CUDA these wait for the GPU and a CUDA graph cannot hold them: a tensor's truth value, ``item``,
 ``float``/``int``, ``tolist``, ``nonzero``, ``cpu``/``numpy``, and indexing with a bool mask (its
-result's size is known only on the device). ``torch.cuda.set_sync_debug_mode`` finds them only on a
-GPU; this guard finds them on the CPU, in the code paths CI runs. The simulator's own methods are
-exempt (CPU MuJoCo lives in numpy; MuJoCo Warp's are kernel launches).
+result's size is known only on the device). Also tensors made from Python or numpy data
+(``torch.tensor``, ``torch.as_tensor`` of a non-tensor, ``torch.from_numpy``): on a GPU each is a
+host-to-device copy, which a CUDA graph capture refuses. ``torch.cuda.set_sync_debug_mode`` finds the
+syncs only on a GPU; this guard finds them on the CPU, in the code paths CI runs. The simulator's own
+methods are exempt (CPU MuJoCo lives in numpy; MuJoCo Warp's are kernel launches).
 """
 from __future__ import annotations
 
@@ -66,12 +68,27 @@ def _exempt(method):
     return wrapper
 
 
+def _from_host_guard(name, original):
+    @functools.wraps(original)
+    def wrapper(data, *args, **kwargs):
+        if _State.on and not (name == "as_tensor" and isinstance(data, torch.Tensor)):
+            raise HostSync(f"torch.{name} of host data in the guarded code is a host-to-device copy on a GPU")
+        return original(data, *args, **kwargs)
+    return wrapper
+
+
+_FROM_HOST = ("tensor", "as_tensor", "from_numpy")
+
+
 @contextlib.contextmanager
 def forbid_host_sync(sim):
     """Raise :class:`HostSync` on a host-syncing torch call made outside ``sim``'s own methods."""
     saved = {n: getattr(torch.Tensor, n) for n in _SYNCING + ("__getitem__", "__setitem__")}
+    saved_fns = {n: getattr(torch, n) for n in _FROM_HOST}
     sim_saved = {n: getattr(sim, n) for n in _SIM_METHODS if hasattr(sim, n)}
     try:
+        for n in _FROM_HOST:
+            setattr(torch, n, _from_host_guard(n, saved_fns[n]))
         for n in _SYNCING:
             setattr(torch.Tensor, n, _guarded(n, saved[n]))
         for n in ("__getitem__", "__setitem__"):
@@ -84,5 +101,7 @@ def forbid_host_sync(sim):
         _State.on = False
         for n, m in saved.items():
             setattr(torch.Tensor, n, m)
+        for n, m in saved_fns.items():
+            setattr(torch, n, m)
         for n in sim_saved:
             delattr(sim, n)  # back to the class's method

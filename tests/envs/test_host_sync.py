@@ -16,13 +16,15 @@ def test_the_guard_catches_a_sync():
         pass
 
     with forbid_host_sync(_Sim()):
-        for bad in (lambda: bool(x.any()), lambda: x[x > 0], lambda: x.nonzero(), lambda: float(x.sum())):
+        for bad in (lambda: bool(x.any()), lambda: x[x > 0], lambda: x.nonzero(), lambda: float(x.sum()),
+                    lambda: torch.tensor([1.0, 2.0]), lambda: torch.as_tensor([1, 2])):
             try:
                 bad()
             except HostSync:
                 continue
             raise AssertionError("the guard let a host sync through")
         torch.where(x > 0, x, 0.0).sum()  # masked tensor work is fine
+        torch.as_tensor(x)  # as is a tensor that already is one
 
 
 def test_step_and_masked_reset_do_not_wait_for_the_device(sync_processed):
