@@ -26,8 +26,9 @@ import torch
 
 class CapturedCall:
     def __init__(self, fn: Callable[..., tuple], device: torch.device, generator: torch.Generator | None = None,
-                 warmup: int = 2):
+                 warmup: int = 2, max_graphs: int = 4):
         self.fn, self.device, self.generator, self.warmup = fn, torch.device(device), generator, int(warmup)
+        self.max_graphs = int(max_graphs)  # each holds its own memory pool; a curriculum's old keys do not return
         self.enabled = self.device.type == "cuda"
         self._eager = 0
         self._graphs: dict = {}  # key -> (static inputs, graph, static outputs)
@@ -41,6 +42,8 @@ class CapturedCall:
             if self._eager < self.warmup:
                 self._eager += 1
                 return self.fn(*inputs)
+            while len(self._graphs) >= self.max_graphs:
+                self._graphs.pop(next(iter(self._graphs)))  # the oldest key
             entry = self._graphs[key] = self._capture(inputs)
         statics, graph, outs = entry
         for s, x in zip(statics, inputs):

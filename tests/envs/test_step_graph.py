@@ -53,6 +53,9 @@ def test_warmup_then_one_capture_per_key_and_outputs_that_survive_the_next_call(
     assert [float(t[0]) for t in a] == [0.0, 2.0, 4.0, 6.0, 8.0]  # earlier outputs not overwritten
     c("other", torch.ones(3))
     assert c.captures == 2  # a new key (another curriculum threshold) captures again, no new warm-up
+    c.max_graphs = 2
+    c("third", torch.ones(3))
+    assert list(c._graphs) == ["other", "third"]  # the oldest graph (and its memory pool) let go
 
 
 def test_the_env_rolls_out_alike_eager_and_through_captured_calls(sync_processed):
