@@ -81,3 +81,12 @@ def test_the_env_rolls_out_alike_eager_and_through_captured_calls(sync_processed
     assert e._step_call.captures == 1 and e._reset_call.captures == 1
     assert torch.equal(eager, emulated)  # observations, rewards, done flags, post-reset observations
     assert float(eager[..., -e.obs_dim - 1].sum()) >= 1  # some world was done and reset on the way
+
+
+def test_cuda_graph_on_a_cpu_device_is_the_eager_call(sync_processed):
+    e = env_for(sync_processed, "env.cuda_graph=true", n=2)
+    assert not e._step_call.enabled and not e._reset_call.enabled
+    td = e.reset()
+    td["action"] = torch.zeros(2, e.nu)
+    _, td = e.step_and_maybe_reset(td)
+    assert e._step_call.captures == 0 and torch.isfinite(td["observation"]).all()
