@@ -17,6 +17,9 @@ Measurements, each about one link of the chain demo -> prior -> simulation:
   displacement from their start; non-zero before the demo grasps it = the hand knocked it).
 - ``replay_squeeze`` (with ``--squeeze=RAD``): the same with RAD added to every flexion joint of a hand
   while the demo holds its object: whether a residual inside the clip (0.25 rad) can hold and lift it.
+- ``segmented_replay`` (with ``--segments``): one episode as training runs it from s0 (temporal segments,
+  the configured curricula, zero residual): when each sub-goal was met, how far each object had moved by
+  the end of each segment, and how the episode ended.
 """
 from __future__ import annotations
 
@@ -151,6 +154,32 @@ def replay(env, residual: torch.Tensor | None = None) -> dict:
             "object_moved_mm": {o: np.round(1e3 * v).astype(int).tolist() for o, v in moved.items()}}
 
 
+def segmented_replay(env, max_steps: int = 100_000) -> dict:
+    """One zero-residual episode of ``env`` (world 0) from s0, as training runs it, until it ends."""
+    names = [seg.label for seg in env.task.segments]
+    td = env.reset()
+    kp0 = {o: k[0].clone() for o, k in env.reader.read().kp.items()}
+    moved = {o: [0.0] * len(names) for o in kp0}
+    reached, seg, ended = [], 0, f"still running after {max_steps} steps"
+    for step in range(1, max_steps + 1):
+        td["action"] = torch.zeros(env.n, env.nu, device=env.device)
+        nxt = env.step(td)["next"]  # no reset: the episode's last state stays readable
+        rd = env.reader.read()
+        for o in kp0:
+            moved[o][seg] = max(moved[o][seg], float((rd.kp[o][0] - kp0[o]).norm(dim=-1).max()))
+        if int(env.seg[0]) != seg or bool(env.success[0]):
+            reached.append(round(step * env.dt, 2))
+            seg = int(env.seg[0])
+        if bool(nxt["done"][0]):
+            ended = "success" if bool(env.success[0]) else ("timeout" if bool(nxt["truncated"][0]) else "terminated")
+            break
+        td = nxt.clone()
+    return {"sub_goals_reached": len(reached), "reached_at_s": dict(zip(names, reached)),
+            "ended": f"{ended} in segment '{names[seg]}' at {round(step * env.dt, 2)} s",
+            "object_moved_mm_by_segment": {o: dict(zip(names, np.round(1e3 * np.asarray(v)).astype(int).tolist()))
+                                           for o, v in moved.items()}}
+
+
 def diagnose(cfg, processed, squeeze: float = 0.0) -> dict:
     from demobot.envs.build import make_env
     from demobot.pipeline.grasp_report import held_frames
@@ -190,11 +219,18 @@ def main(argv=None) -> None:
 
     plugin_loader.load_builtin()
     squeeze = [float(a.split("=", 1)[1]) for a in argv[1:] if a.startswith("--squeeze=")]
-    overrides = [a for a in argv[1:] if not a.startswith("--squeeze=")] or ["+task=sync"]
+    segments = "--segments" in argv[1:]
+    overrides = [a for a in argv[1:] if not a.startswith("--squeeze=") and a != "--segments"] or ["+task=sync"]
     with initialize_config_dir(CONF_DIR, version_base="1.3"):
         cfg = compose("config", overrides=["sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0", "curriculum=[]",
                                            "ablation=no_segment", *overrides])
-    text = json.dumps(diagnose(cfg, argv[0], squeeze[-1] if squeeze else 0.0), indent=1)
+        seg_cfg = compose("config", overrides=["sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0", *overrides])
+    report = diagnose(cfg, argv[0], squeeze[-1] if squeeze else 0.0)
+    if segments:
+        from demobot.envs.build import make_env
+
+        report["segmented_replay"] = segmented_replay(make_env(seg_cfg, 1, argv[0]))
+    text = json.dumps(report, indent=1)
     print(re.sub(r"\[\s+([^\[\]{}]*?)\s+\]", lambda mt: "[" + re.sub(r"\s+", " ", mt.group(1)) + "]", text))
 
 

@@ -84,3 +84,19 @@ def test_hand_forces_sign_a_push_down_negative(sync_processed):
     normal, vertical = hand_forces(env)["right/peg"]
     assert normal > 0 and vertical < 0 and abs(vertical) <= normal + 1e-9
     assert hand_forces(env)["left/base"] == [0.0, 0.0]
+
+
+def test_segmented_replay_reports_the_episode_as_training_runs_it(sync_processed):
+    from demobot.diagnostics.prior_replay import segmented_replay
+    from demobot.envs.build import make_env
+
+    cfg = compose_config("+task=sync", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0", "env.segment_timeout=1.0")
+    env = make_env(cfg, 1, sync_processed)
+    rep = segmented_replay(env)
+    labels = [s.label for s in env.task.segments]
+    assert rep["sub_goals_reached"] >= 1 and list(rep["reached_at_s"]) == labels[:rep["sub_goals_reached"]]
+    assert rep["reached_at_s"]["reach"] > 0  # the prior brings the palms to their objects
+    seg = labels[min(rep["sub_goals_reached"], len(labels) - 1)]
+    assert rep["ended"].startswith(("timeout", "terminated", "success")) and f"'{seg}'" in rep["ended"]
+    assert set(rep["object_moved_mm_by_segment"]) == {"base", "peg"}
+    assert all(v["reach"] < 5 for v in rep["object_moved_mm_by_segment"].values())  # nothing touched while reaching
