@@ -16,6 +16,8 @@ class EnvConfig:
     delta_goal: float = 0.02  # m mean keypoint distance; the goal_threshold curriculum overrides it
     drop_height: float = 0.01  # m: an object this low during an in-air goal segment was dropped
     fall_height: float = 0.10  # m below the table top: the object left the table
+    topple_drop: float | None = 0.03  # m: an object whose highest keypoint sank this far below where it stood
+    # at the episode's start, before a goal segment, was knocked over (a failure); None: not checked
     sync_window_s: float = 0.5  # B_sync: both hands' goal events this close in time
     velocity_feedforward: bool = True  # qd_des = the demo's velocity (actuator model eq.); false: qd_des = 0
     cuda_graph: bool = False  # each step and masked reset replayed as one CUDA graph (CUDA only; step_graph.py)
@@ -34,6 +36,8 @@ class EnvConfig:
         cfg = cls(**merged)
         if cfg.decimation < 1:
             raise ConfigError(f"env.decimation must be >= 1, got {cfg.decimation}")
+        if cfg.topple_drop is not None and cfg.topple_drop <= 0:
+            raise ConfigError(f"env.topple_drop must be positive or null, got {cfg.topple_drop}")
         if cfg.residual_clip is not None and cfg.residual_clip <= 0:
             raise ConfigError(f"method.residual_clip must be positive or null, got {cfg.residual_clip}")
         return cfg

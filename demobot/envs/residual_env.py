@@ -63,6 +63,7 @@ class ResidualEnv(EnvBase):
         self.ep_return = torch.zeros(self.n, **z)
         self.ep_len = torch.zeros(self.n, dtype=torch.long, **z)
         self.success = torch.zeros(self.n, dtype=torch.bool, **z)
+        self.top_start = torch.zeros(self.n, len(self.reader.objects), **z)  # each object's highest keypoint at reset
         self.stats = EpisodeStats(list(comps.rewards.terms), dev, self.n)
         # s0: the robots stand at the prior's first frame, so a_demo starts where they are
         comps.reset.set_robot_start(self.reader.qpos_adr, self.prior.q[0])
@@ -213,6 +214,11 @@ class ResidualEnv(EnvBase):
         self.ep_return.masked_fill_(mask, 0.0)
         self.ep_len.masked_fill_(mask, 0)
         self.success.masked_fill_(mask, False)
+        self.top_start.copy_(torch.where(mask.unsqueeze(1), self._top_keypoints(self.reader.read()), self.top_start))
+
+    def _top_keypoints(self, rd) -> torch.Tensor:
+        """[N, objects] height of each object's highest keypoint."""
+        return torch.stack([rd.kp[o][..., 2].max(-1).values for o in self.reader.objects], 1)
 
     # --- step --------------------------------------------------------------------------------------
     def _step(self, tensordict):
@@ -255,6 +261,9 @@ class ResidualEnv(EnvBase):
         kp_low = torch.stack([rd.kp[o][..., 2].min(-1).values for o in self.reader.objects], 1)
         fell = (kp_low < self.subgoals.table_top - self.cfg.fall_height).any(1)
         dropped = self.subgoals.dropped(pq, seg, self.cfg.drop_height) & ~done_seg
+        if self.cfg.topple_drop is not None:  # knocked over before it was held: this episode cannot succeed
+            sank = (self.top_start - self._top_keypoints(rd) > self.cfg.topple_drop).any(1)
+            dropped = dropped | (sank & (self.prior.seg_stage[seg] != GOAL) & ~done_seg)
         if self.cfg.temporal_segments:
             timeout = self.seg_t > self.seg_timeout[self.seg]
         else:
@@ -289,7 +298,10 @@ class ResidualEnv(EnvBase):
 
         self.sim.restore(SimState(**{k: v.to(self.device) for k, v in state["sim"].items()}))
         for k in _EPISODE_FIELDS:
-            getattr(self, k).copy_(state["episode"][k])
+            if k in state["episode"]:
+                getattr(self, k).copy_(state["episode"][k])
+            elif k == "top_start":  # a checkpoint from before the topple check: where the objects stand now
+                self.top_start.copy_(self._top_keypoints(self.reader.read()))
         self.c.actuator.load_state_dict({k: v.to(self.device) for k, v in state["actuator"].items()})
         self.c.reset.load_state_dict(state["reset"])
         for k, c in self.c.curricula.items():
@@ -297,7 +309,7 @@ class ResidualEnv(EnvBase):
         self.c.generator.set_state(state["generator"])
 
 
-_EPISODE_FIELDS = ("seg", "seg_t", "start_seg", "first_hit", "ep_return", "ep_len", "success")
+_EPISODE_FIELDS = ("seg", "seg_t", "start_seg", "first_hit", "ep_return", "ep_len", "success", "top_start")
 
 
 class EpisodeStats:

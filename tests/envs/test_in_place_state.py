@@ -10,7 +10,8 @@ from tests.envs.test_residual_env import env_for
 
 
 def _state(e) -> dict:
-    out = {k: getattr(e, k) for k in ("seg", "seg_t", "start_seg", "first_hit", "ep_return", "ep_len", "success")}
+    out = {k: getattr(e, k) for k in ("seg", "seg_t", "start_seg", "first_hit", "ep_return", "ep_len", "success",
+                                      "top_start")}
     out.update({f"actuator/{k}": v for k, v in getattr(e.c.actuator, "params", {}).items()})
     out.update({"reset/count": e.c.reset.count, "reset/head": e.c.reset.head})
     for s, buf in enumerate(e.c.reset.buffers):

@@ -154,3 +154,33 @@ def test_an_artifact_of_another_task_is_refused(sync_processed):
     cfg = compose_config("+task=async", "sim=mujoco")
     with pytest.raises(ArtifactError, match="processed for task 'sync', not 'async'"):
         make_env(cfg, 1, sync_processed)
+
+
+def test_a_peg_knocked_over_before_it_is_held_ends_the_episode_as_a_failure(sync_processed):
+    e = env_for(sync_processed)
+    td = e.reset()
+    peg = next(o for o in e.sim.info.objects if o.name == "peg")
+    qpos = e.sim.get("qpos").clone()
+    # world 1: the 10-cm peg lying on its side on the table (quaternion: 90 deg about x), as the knock leaves it
+    qpos[1, peg.qpos_adr + 2] = e.subgoals.table_top + 0.012
+    qpos[1, peg.qpos_adr + 3:peg.qpos_adr + 7] = torch.tensor([0.7071, 0.7071, 0.0, 0.0])
+    e.sim.set("qpos", qpos)
+    e.sim.forward()
+    td["action"] = torch.zeros(2, e.nu)
+    out, _ = e.step_and_maybe_reset(td)
+    assert out["next", "terminated"].tolist() == [[False], [True]]  # reach stage: world 0 goes on
+    assert e.stats.pop()["dropped_rate"] == 1.0  # the one ended episode
+
+
+def test_the_topple_check_can_be_turned_off(sync_processed):
+    e = env_for(sync_processed, "env.topple_drop=null")
+    td = e.reset()
+    peg = next(o for o in e.sim.info.objects if o.name == "peg")
+    qpos = e.sim.get("qpos").clone()
+    qpos[:, peg.qpos_adr + 2] = e.subgoals.table_top + 0.012
+    qpos[:, peg.qpos_adr + 3:peg.qpos_adr + 7] = torch.tensor([0.7071, 0.7071, 0.0, 0.0])
+    e.sim.set("qpos", qpos)
+    e.sim.forward()
+    td["action"] = torch.zeros(2, e.nu)
+    out, _ = e.step_and_maybe_reset(td)
+    assert not out["next", "terminated"].any()
