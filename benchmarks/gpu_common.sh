@@ -15,4 +15,10 @@ restore_warp_cache() {
 
 # pack_warp_cache DIR PREFIX: DIR as PREFIXaa, PREFIXab, ... (xz tar in 15-MB pieces: a device call returns
 # files of at most 16 MB); restore_warp_cache reads them back. Also used by scripts/warp_cuda_cache.py.
-pack_warp_cache() { tar cJf - -C "$1" . | split -b 15M - "$2"; }
+# Only what a GPU loads goes in (PTX, CUBIN, meta): the CPU builds (.cpp, .o), the generated CUDA sources
+# (.cu) and MathDx's link-time objects (.lto) are for compiling, and dropping them takes sm_90's 89 modules
+# from 12.9 to 3.0 MB, which fits beside .whl/s2 in the second staging call's 64 MiB (session 6: with them
+# it did not, and the machine compiled for over 140 s).
+pack_warp_cache() {
+  tar cJf - --exclude='*.cpp' --exclude='*.o' --exclude='*.cu' --exclude='*.lto' -C "$1" . | split -b 15M - "$2"
+}
