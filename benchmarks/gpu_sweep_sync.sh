@@ -21,7 +21,8 @@ common=(+task=sync sim=$SIM device=$DEVICE scene_file=.bench/train_sync_scene.pk
 prior_only() {  # the prior's replay for one seed (it does not train)
   python3 -m demobot "${common[@]}" stage=eval ablation=prior_only seed=$1 hydra.run.dir="$S/sync/prior_only/seed$1" \
     > "$S/prior_only_seed$1.log" 2>&1
-  echo "prior_only seed $1: $(grep -h ' / ' "$S/sync/prior_only/seed$1/eval.md" 2>/dev/null | tail -1 || tail -2 "$S/prior_only_seed$1.log")"
+  local row; row=$(grep -h ' / ' "$S/sync/prior_only/seed$1/eval.md" 2>/dev/null | tail -1)
+  echo "prior_only seed $1: ${row:-no eval.md; log: $(tail -2 "$S/prior_only_seed$1.log")}"
 }
 if [ "$PHASE" = 1 ]; then
   python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl

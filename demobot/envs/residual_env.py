@@ -67,10 +67,8 @@ class ResidualEnv(EnvBase):
         self.stats = EpisodeStats(list(comps.rewards.terms), dev, self.n)
         # s0: the robots stand at the prior's first frame, so a_demo starts where they are
         comps.reset.set_robot_start(self.reader.qpos_adr, self.prior.q[0])
-        self._step_call = CapturedCall(self._step_tensors, dev, comps.generator)
-        self._reset_call = CapturedCall(self._reset_tensors, dev, comps.generator)
-        self._step_call.enabled &= bool(cfg.cuda_graph)
-        self._reset_call.enabled &= bool(cfg.cuda_graph)
+        self._step_call = CapturedCall(self._step_tensors, dev, comps.generator, enabled=cfg.cuda_graph)
+        self._reset_call = CapturedCall(self._reset_tensors, dev, comps.generator, enabled=cfg.cuda_graph)
         # made once: a tensor from Python data is a host-to-device copy, which a CUDA graph cannot hold
         self._table_top_point = torch.tensor([0.0, 0.0, self.subgoals.table_top], device=dev)
         self.obs_layout = self._layout(S)
@@ -161,8 +159,7 @@ class ResidualEnv(EnvBase):
     def _reset(self, tensordict=None, **kwargs):
         mask = None if tensordict is None else tensordict.get("_reset", None)
         mask = torch.ones(self.n, dtype=torch.bool, device=self.device) if mask is None else mask.reshape(self.n)
-        self.reset_worlds(mask)
-        return self._reset_output()
+        return self._reset_output(self.reset_worlds(mask))
 
     def maybe_reset(self, tensordict: TensorDict) -> TensorDict:
         """Reset the worlds that are done (``step_and_maybe_reset``'s second half), by mask.
@@ -186,20 +183,21 @@ class ResidualEnv(EnvBase):
         return tensordict
 
     def _reset_tensors(self, done: torch.Tensor, obs: torch.Tensor) -> tuple[torch.Tensor]:
-        self.reset_worlds(done)
-        return (torch.where(done.unsqueeze(1), self.observe(), obs),)
+        rd = self.reset_worlds(done)
+        return (torch.where(done.unsqueeze(1), self.observe(rd), obs),)
 
     def _graph_key(self) -> tuple:
         """What a captured call bakes in as Python values (step_graph.py): the sub-goal thresholds."""
         return tuple(sorted(self.thresholds().items()))
 
-    def _reset_output(self) -> TensorDict:
+    def _reset_output(self, rd=None) -> TensorDict:
         false = torch.zeros(self.n, 1, dtype=torch.bool, device=self.device)
-        return TensorDict({"observation": self.observe(), "done": false, "terminated": false.clone(),
+        return TensorDict({"observation": self.observe(rd), "done": false, "terminated": false.clone(),
                            "truncated": false.clone()}, batch_size=self.batch_size, device=self.device)
 
-    def reset_worlds(self, mask: torch.Tensor) -> None:
-        """Reset the masked worlds through the reset plug-in: failures may restart from a stored state."""
+    def reset_worlds(self, mask: torch.Tensor):
+        """Reset the masked worlds through the reset plug-in: failures may restart from a stored state.
+        Returns the scene's readout after the reset (the first observation is made from it)."""
         # masks throughout, no index lists: nothing here waits for the device (one CUDA graph on the GPU).
         # A success (failed segment -1) has no predecessor to restart from.
         failed = torch.where(self.success, -1, self.seg)
@@ -214,11 +212,13 @@ class ResidualEnv(EnvBase):
         self.ep_return.masked_fill_(mask, 0.0)
         self.ep_len.masked_fill_(mask, 0)
         self.success.masked_fill_(mask, False)
-        self.top_start.copy_(torch.where(mask.unsqueeze(1), self._top_keypoints(self.reader.read()), self.top_start))
+        rd = self.reader.read()
+        self.top_start.copy_(torch.where(mask.unsqueeze(1), self._keypoint_z(rd, torch.amax), self.top_start))
+        return rd
 
-    def _top_keypoints(self, rd) -> torch.Tensor:
-        """[N, objects] height of each object's highest keypoint."""
-        return torch.stack([rd.kp[o][..., 2].max(-1).values for o in self.reader.objects], 1)
+    def _keypoint_z(self, rd, reduce) -> torch.Tensor:
+        """[N, objects]: ``reduce`` (torch.amin / torch.amax) of each object's keypoint heights."""
+        return torch.stack([reduce(rd.kp[o][..., 2], -1) for o in self.reader.objects], 1)
 
     # --- step --------------------------------------------------------------------------------------
     def _step(self, tensordict):
@@ -258,11 +258,10 @@ class ResidualEnv(EnvBase):
         self.seg.add_(advance.long())
         self.seg_t.masked_fill_(advance, 0.0)
         self.first_hit.masked_fill_(advance.unsqueeze(1), -1.0)
-        kp_low = torch.stack([rd.kp[o][..., 2].min(-1).values for o in self.reader.objects], 1)
-        fell = (kp_low < self.subgoals.table_top - self.cfg.fall_height).any(1)
+        fell = (self._keypoint_z(rd, torch.amin) < self.subgoals.table_top - self.cfg.fall_height).any(1)
         dropped = self.subgoals.dropped(pq, seg, self.cfg.drop_height) & ~done_seg
         if self.cfg.topple_drop is not None:  # knocked over before it was held: this episode cannot succeed
-            sank = (self.top_start - self._top_keypoints(rd) > self.cfg.topple_drop).any(1)
+            sank = (self.top_start - self._keypoint_z(rd, torch.amax) > self.cfg.topple_drop).any(1)
             dropped = dropped | (sank & (self.prior.seg_stage[seg] != GOAL) & ~done_seg)
         if self.cfg.temporal_segments:
             timeout = self.seg_t > self.seg_timeout[self.seg]
@@ -301,7 +300,7 @@ class ResidualEnv(EnvBase):
             if k in state["episode"]:
                 getattr(self, k).copy_(state["episode"][k])
             elif k == "top_start":  # a checkpoint from before the topple check: where the objects stand now
-                self.top_start.copy_(self._top_keypoints(self.reader.read()))
+                self.top_start.copy_(self._keypoint_z(self.reader.read(), torch.amax))
         self.c.actuator.load_state_dict({k: v.to(self.device) for k, v in state["actuator"].items()})
         self.c.reset.load_state_dict(state["reset"])
         for k, c in self.c.curricula.items():

@@ -26,10 +26,10 @@ import torch
 
 class CapturedCall:
     def __init__(self, fn: Callable[..., tuple], device: torch.device, generator: torch.Generator | None = None,
-                 warmup: int = 2, max_graphs: int = 4):
+                 warmup: int = 2, max_graphs: int = 4, enabled: bool = True):
         self.fn, self.device, self.generator, self.warmup = fn, torch.device(device), generator, int(warmup)
         self.max_graphs = int(max_graphs)  # each holds its own memory pool; a curriculum's old keys do not return
-        self.enabled = self.device.type == "cuda"
+        self.enabled = bool(enabled) and self.device.type == "cuda"  # on a CPU device: the plain call
         self._eager = 0
         self._graphs: dict = {}  # key -> (static inputs, graph, static outputs)
         self.captures = 0
