@@ -19,6 +19,8 @@ class Readout:
     com: dict  # object -> [N, 3]
     surface: dict  # object -> [N, P, 3] sampled surface points (world)
     vel: dict  # object -> [N, 6] linear and angular velocity (zeros for a fixed object)
+    pos: dict  # object -> [N, 3] body frame origin (world)
+    quat: dict  # object -> [N, 4] body frame orientation (wxyz, world)
 
 
 class SceneReader:
@@ -44,9 +46,10 @@ class SceneReader:
         qpos, qvel = sim.get("qpos"), sim.get("qvel")
         xpos, xquat, xipos = sim.get("xpos"), sim.get("xquat"), sim.get("xipos")
         sites = sim.get("site_xpos")
-        kp, com, surface, vel = {}, {}, {}, {}
+        kp, com, surface, vel, pos_, quat_ = {}, {}, {}, {}, {}, {}
         for name, o in self._obj.items():
             pos, quat = xpos[:, o.body].float(), xquat[:, o.body].float()
+            pos_[name], quat_[name] = pos, quat
             kp[name] = sites[:, self.keypoint_sites[name]].float()
             com[name] = xipos[:, o.body].float()
             surface[name] = quat_apply(quat[:, None], self.surface_local[name][None]) + pos[:, None]
@@ -56,4 +59,4 @@ class SceneReader:
                 vel[name] = qvel[:, o.dof_adr:o.dof_adr + 6].float()
         return Readout(q=qpos[:, self.qpos_adr].float(), qd=qvel[:, self.dof_adr].float(),
                        palm=xpos[:, self.palm_bodies].float(), tips=xpos[:, self.tip_bodies].float(),
-                       kp=kp, com=com, surface=surface, vel=vel)
+                       kp=kp, com=com, surface=surface, vel=vel, pos=pos_, quat=quat_)

@@ -13,11 +13,12 @@ from demobot.rewards.base import RewardContext
 
 
 def pair_context(rd, robot: int, obj: str, goal_keypoints, height, stage, events: dict,
-                 thresholds: dict) -> RewardContext:
+                 thresholds: dict, reach_target=None) -> RewardContext:
     """The reward terms' view of one (hand, object) pair from a :class:`~demobot.envs.readout.Readout`."""
     return RewardContext(hand_pos=rd.palm[:, robot], fingertips=rd.tips[:, robot], object_com=rd.com[obj],
                          object_surface=rd.surface[obj], object_keypoints=rd.kp[obj], goal_keypoints=goal_keypoints,
-                         object_height=height, stage=stage, events=events, thresholds=thresholds)
+                         object_height=height, stage=stage, events=events, thresholds=thresholds,
+                         reach_target=reach_target)
 
 
 def pair_rewards(env, rd, pq, seg, thresholds: dict, events: dict) -> tuple[torch.Tensor, dict]:
@@ -28,8 +29,8 @@ def pair_rewards(env, rd, pq, seg, thresholds: dict, events: dict) -> tuple[torc
     total = torch.zeros(env.n, device=env.device)
     parts: dict[str, torch.Tensor] = {k: torch.zeros(env.n, device=env.device) for k in env.c.rewards.terms}
     for p, (robot, obj) in enumerate(sg.pairs):
-        th = dict(thresholds, delta_reach=sg.reach_ref[seg, p] + thresholds["delta_reach"])
-        ctx = pair_context(rd, robot, obj, env.prior.goals[obj][seg], pq.height[:, p], stage, events, th)
+        ctx = pair_context(rd, robot, obj, env.prior.goals[obj][seg], pq.height[:, p], stage, events, thresholds,
+                           reach_target=pq.reach_target[:, p])
         r, terms = env.c.rewards(ctx)
         on = active[:, p].float()
         total += on * r

@@ -3,13 +3,18 @@
 Each (hand, object) pair of the task is a column; a segment acts on some of them. A world completes its
 current segment when every active pair meets the segment's stage condition:
 
-    reach           d_h2o < d_h2o of the demo at the segment's keyframe + delta_reach
+    reach           d_h2o < delta_reach: the palm within delta_reach of where the demo's palm is at the
+                    segment's keyframe, carried with the object (the reach target)
     grasp_and_lift  the object's lowest keypoint is delta_lift above the table
     goal            d_goal (object keypoints to the keyframe's keypoints) < delta_goal
 
-The reach condition is relative to the demo because the palm frame of a hand sits at its wrist: a
-hand around an object is 8-17 cm from the object's centre (measured on the sync demo), so an absolute
-5 cm would be a sub-goal the demonstration itself never reaches.
+The reach target is the demo's because the palm frame of a hand sits at its wrist: a hand around an
+object is 8-17 cm from the object's centre (measured on the sync demo), so the distance to the centre
+says little about where the hand is. Session 6's condition, that distance within 5 cm of the demo's,
+is met anywhere on a sphere around the object: a trained policy met it 0.08 s into the episode by
+swinging the arm, with the hand nowhere near the grasp (docs/results/learning_log.md, session 7). The
+target moves with the object's position, and with its rotation unless the object is axis-symmetric
+(any turn about a peg's axis gives the same grasp, and the open-loop prior keeps the demo's).
 """
 from __future__ import annotations
 
@@ -22,13 +27,15 @@ import torch
 from demobot.envs.prior import MotionPrior
 from demobot.envs.readout import Readout
 from demobot.tasks.spec import STAGE_TYPES, TaskSpec
+from demobot.utils.rotations import quat_apply
 
 REACH, LIFT, GOAL = (STAGE_TYPES.index(s) for s in ("reach", "grasp_and_lift", "goal"))
 
 
 @dataclass
 class PairQuantities:
-    d_h2o: torch.Tensor  # [N, P]
+    d_h2o: torch.Tensor  # [N, P] palm to the reach target
+    reach_target: torch.Tensor  # [N, P, 3] world
     height: torch.Tensor  # [N, P] object's lowest keypoint above the table top
     d_goal: torch.Tensor  # [N, P] to the current segment's sub-goal
 
@@ -52,23 +59,34 @@ class SubGoals:
         self.acting = acting.to(device)
         self.table_top = float(info.table_top)
         self.prior = prior
-        self.reach_ref = demo_reach_distances(scene, prior, self.pairs).to(device)  # [S, P]
+        # [S, P, 3] the demo's palm at each keyframe in its object's frame (world axes if axis-symmetric)
+        stage = prior.seg_stage.cpu()
+        moved = torch.cumsum((active & (stage != REACH)[:, None]).long(), 0) > 0  # [S, P] moved by segment i
+        untouched = torch.cat([torch.ones(1, P, dtype=torch.bool), ~moved[:-1]])  # [S, P] not moved before i
+        self.reach_offset = demo_reach_offsets(scene, prior, self.pairs, untouched).to(device)
+        objects = {o.name: o for o in info.objects}
+        self.symmetric = [objects[o].axis_symmetric for _, o in self.pairs]
         goal_h = torch.stack([prior.goals[o][..., 2].min(-1).values for _, o in self.pairs], 1)  # [S, P]
         self.goal_height = (goal_h - self.table_top).to(device)
 
     def quantities(self, r: Readout, seg: torch.Tensor) -> PairQuantities:
-        d_h2o, height, d_goal = [], [], []
-        for rob, obj in self.pairs:
-            d_h2o.append(torch.linalg.norm(r.palm[:, rob] - r.com[obj], dim=-1))
+        d_h2o, target, height, d_goal = [], [], [], []
+        for p, (rob, obj) in enumerate(self.pairs):
+            offset = self.reach_offset[seg, p]  # [N, 3]
+            if not self.symmetric[p]:
+                offset = quat_apply(r.quat[obj], offset)
+            target.append(r.pos[obj] + offset)
+            d_h2o.append(torch.linalg.norm(r.palm[:, rob] - target[-1], dim=-1))
             height.append(r.kp[obj][..., 2].min(-1).values - self.table_top)
             goal = self.prior.goals[obj][seg]  # [N, K, 3]
             d_goal.append(torch.linalg.norm(r.kp[obj] - goal, dim=-1).mean(-1))
-        return PairQuantities(torch.stack(d_h2o, 1), torch.stack(height, 1), torch.stack(d_goal, 1))
+        return PairQuantities(torch.stack(d_h2o, 1), torch.stack(target, 1), torch.stack(height, 1),
+                              torch.stack(d_goal, 1))
 
     def reached(self, pq: PairQuantities, seg: torch.Tensor, thresholds: dict) -> tuple[torch.Tensor, torch.Tensor]:
         """([N] bool segment completed, [N, P] bool each pair's condition) for worlds in segments ``seg``."""
         stage = self.prior.seg_stage[seg].unsqueeze(1)
-        reach = pq.d_h2o < self.reach_ref[seg] + thresholds["delta_reach"]
+        reach = pq.d_h2o < thresholds["delta_reach"]
         lift = pq.height > thresholds["delta_lift"]
         goal = pq.d_goal < thresholds["delta_goal"]
         cond = torch.where(stage == REACH, reach, torch.where(stage == LIFT, lift, goal))
@@ -82,19 +100,32 @@ class SubGoals:
         return (is_goal & in_air & self.active[seg] & (pq.height < drop_height)).any(1)
 
 
-def demo_reach_distances(scene, prior: MotionPrior, pairs) -> torch.Tensor:
-    """[S, P] palm-to-object-centre distance of the demo at each segment's keyframe (kinematics only)."""
+def demo_reach_offsets(scene, prior: MotionPrior, pairs, untouched: torch.Tensor) -> torch.Tensor:
+    """[S, P, 3] the demo's palm at each segment's keyframe relative to its object's origin (kinematics
+    only): in the object's frame, or in world axes for an axis-symmetric object.
+
+    ``untouched`` [S, P]: the object has not been moved before segment i, so it stands at its initial pose
+    of the scene, which the offset is taken from: the demo's estimate of it at the keyframe is off by the
+    object estimator's error, largest where the closing hand occludes it (23 mm on single_one_step's peg,
+    more than delta_reach), while the prior's hand went where the person's went.
+    """
     m, info = scene.model, scene.info
     d = mujoco.MjData(m)
     objects = {o.name: o for o in info.objects}
     poses = prior.object_poses
-    out = torch.zeros(prior.num_segments, len(pairs))
+    out = torch.zeros(prior.num_segments, len(pairs), 3)
     for i in range(prior.num_segments):
         f = int(prior.seg_end[i])
         d.qpos[:] = info.posture_qpos(prior.q[f].double().cpu().numpy(), {n: T[f] for n, T in poses.items()})
         mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)
         for p, (r, obj) in enumerate(pairs):
-            out[i, p] = float(np.linalg.norm(d.xpos[info.robots[r].palm_body] - d.xipos[objects[obj].body]))
+            o = objects[obj]
+            pos, rot = d.xpos[o.body].copy(), d.xmat[o.body].reshape(3, 3).copy()
+            if untouched[i, p]:
+                pos = np.asarray(o.init_pos, float)
+                mujoco.mju_quat2Mat(rot.reshape(9), np.asarray(o.init_quat, float))
+            offset = d.xpos[info.robots[r].palm_body] - pos
+            if not o.axis_symmetric:
+                offset = rot.T @ offset
+            out[i, p] = torch.as_tensor(offset)
     return out
-

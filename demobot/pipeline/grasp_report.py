@@ -5,8 +5,9 @@ fingertips touch the object the person held. A simulated hand holds an object on
 at least one finger on opposite sides of it, so the residual policy has to close whatever gap the prior
 leaves. This report measures that gap on the MuJoCo scene's own collision shapes (fingertip spheres
 against the object's primitives, ``mj_geomDistance``), per (hand, object) pair of the task, over the
-frames where the demo holds the object: the last ``closed_fraction`` of its grasp-and-lift segment (the
-person's hand has closed by then) and every later goal segment that moves it.
+frames where the demo holds the object: its grasp-and-lift segment (the reach keyframe marks the closed
+grasp; ``held_frames``'s ``closed_fraction`` for demos annotated otherwise) and every later goal segment
+that moves it.
 """
 from __future__ import annotations
 
@@ -18,8 +19,12 @@ from demobot.scene.info import is_collider
 THUMB = 3  # SceneInfo.fingertip_bodies order: index, middle, ring, thumb
 
 
-def held_frames(task, spans, num_frames: int, closed_fraction: float = 0.4) -> dict[str, np.ndarray]:
-    """object -> [T] bool: frames where the demo holds it; ``spans`` = each segment's (start, end) frame."""
+def held_frames(task, spans, num_frames: int, closed_fraction: float = 1.0) -> dict[str, np.ndarray]:
+    """object -> [T] bool: frames where the demo holds it; ``spans`` = each segment's (start, end) frame.
+
+    ``closed_fraction``: the held part of a grasp-and-lift segment, its last fraction: all of it where the
+    reach keyframe marks the closed grasp (the synthetic demo's default), 0.4 where it marks the pre-grasp
+    pose (``demo.reach_keyframe=pre_grasp``: descent, closure and lift are then all in this segment)."""
     held = {o.name: np.zeros(num_frames, bool) for o in task.objects}
     grasped = set()
     for (start, end), spec in zip(spans, task.segments):

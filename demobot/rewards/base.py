@@ -24,9 +24,14 @@ class RewardContext:
     stage: torch.Tensor  # [N] long, index into STAGE_TYPES
     events: dict = field(default_factory=dict)  # task events as [N] bool: "goal_left", "switch", ...
     thresholds: dict = field(default_factory=dict)  # current curriculum thresholds (delta_goal, ...)
+    # [N,3] where the palm should be to grasp (the env's: the demo's palm at the keyframe, carried with the
+    # object); None = the object's centre of mass
+    reach_target: torch.Tensor | None = None
 
     def d_h2o(self) -> torch.Tensor:
-        return torch.linalg.norm(self.hand_pos - self.object_com, dim=-1)
+        """Palm to the reach target (or to the object's centre of mass without one)."""
+        target = self.object_com if self.reach_target is None else self.reach_target
+        return torch.linalg.norm(self.hand_pos - target, dim=-1)
 
     def d_f2o(self) -> torch.Tensor:
         """Mean over fingertips of the distance to the closest sampled surface point."""

@@ -14,7 +14,7 @@ from demobot.rewards.registry import REWARD_TERM
 
 @REWARD_TERM.register("reach")
 class Reach(RewardTerm):
-    """r_reach = 1 - tanh(d_h2o / std): palm to object centre of mass."""
+    """r_reach = 1 - tanh(d_h2o / std): palm to its reach target (the env's: the demo's grasp; else the object's centre)."""
 
     def __init__(self, std: float = 0.3, **kw):
         super().__init__(**kw)

@@ -11,9 +11,13 @@ from demobot.demo.synthetic.generate import generate_demo
 from demobot.errors import ConfigError
 from demobot.utils.io import folder_lock, write_json
 
+# Bumped when the generator's output changes for the same script (2: reach keyframes at the grasp), so
+# demo folders cached by an older generator are regenerated instead of reused.
+GENERATOR_VERSION = 2
+
 
 def _script_hash(task, demo_cfg: dict) -> str:
-    payload = {"demo": demo_cfg, "objects": [o.__dict__ for o in task.objects],
+    payload = {"generator": GENERATOR_VERSION, "demo": demo_cfg, "objects": [o.__dict__ for o in task.objects],
                "segments": [s.__dict__ for s in task.segments], "table_height": task.table_height}
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()[:16]
 

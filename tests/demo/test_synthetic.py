@@ -123,3 +123,35 @@ def test_the_palm_clears_the_part_under_it_not_its_far_end():
     whole_part = np.max(surface @ back) + 0.015 - palm @ back  # the old rule: the bar's far top edge
     assert whole_part > lift + 0.05
     assert _palm_lift(surface, palm + back * 0.1, R, gap=0.015) == 0.0  # already clear: not moved
+
+
+@pytest.mark.parametrize("mark", ["grasped", "pre_grasp"])
+def test_the_reach_keyframe_marks_the_closed_grasp_or_the_pre_grasp_pose(mark, builtin):
+    """grasped: the hand has closed and stays closed, the object has not moved yet (the peg is lifted only in
+    the next segment); pre_grasp: the hand is still open, back off along its palm normal."""
+    from demobot.demo.synthetic.motion import DemoScript, build_motion
+    from demobot.hands.mano import OpenSkeleton
+    from demobot.objects import make_object
+    from demobot.tasks.registry import TASK
+    from tests.conftest import task_config
+
+    task = TASK.build(task_config("single_one_step"))
+    cfg = {k: v for k, v in task.demo.items() if k != "camera"}
+    assets = {o.name: make_object(o.name, o.shape, **o.params) for o in task.objects}
+    m = build_motion(task, assets, DemoScript(**cfg, reach_keyframe=mark), {"right": OpenSkeleton("right")})
+    reach, lift = m["keyframes"][0].frame, m["keyframes"][1].frame
+    closure, peg = m["hands"]["right"]["closure"], m["objects"]["peg"]
+    assert np.allclose(peg[reach], peg[0])  # not moved before the reach keyframe
+    if mark == "grasped":
+        assert closure[reach] == pytest.approx(closure.max()) and closure[reach - 10] < closure[reach] - 0.1
+        assert peg[lift][2, 3] > peg[0][2, 3] + 0.05
+    else:
+        assert closure[reach] == pytest.approx(0.0) and reach == 75  # start 0.5 s + reach 2.0 s at 30 fps
+
+
+def test_an_unknown_reach_keyframe_is_a_config_error():
+    from demobot.demo.synthetic.motion import DemoScript
+    from demobot.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="demo.reach_keyframe"):
+        DemoScript(reach_keyframe="touch")

@@ -2,12 +2,18 @@
 
 The task's segments drive it. Per segment, by stage type:
 - reach: each acting hand moves to a pre-grasp pose above (or beside) its object, hand open;
-- grasp_and_lift: it closes on the object (the object is held from then on) and lifts it;
+- grasp_and_lift: it comes down to the grasp pose (40 % of the segment), closes on the object (by 60 %;
+  the object is held from then on) and lifts it;
 - goal: held objects move to the segment's goal pose from the task's ``demo.goals`` (absolute, or
   relative to another object's pose at the same keyframe); a segment whose label starts with
   "release" opens the hand, lets go and lifts the hand away instead.
 Between key poses every track follows a minimum-jerk profile (rotations by slerp). The keyframe of a
-segment is its last frame; a short hold closes the demo.
+segment is its last frame, except a reach followed by its grasp: with ``reach_keyframe: grasped`` (the
+default) the operator marks the reach when the hand has closed on the object (the report's "grasping"
+keyframe), so the reach segment holds approach, descent and closure and the pre-grasp curriculum keeps
+the robot's hand open until its palm is at the grasp (docs/results/learning_log.md, session 7: closing
+on the peg the way the person does, from the pre-grasp pose, knocks it over). ``pre_grasp`` marks it at
+the end of the approach instead. A short hold closes the demo.
 """
 from __future__ import annotations
 
@@ -39,6 +45,14 @@ class DemoScript:
     hand_start: dict = field(default_factory=dict)  # side -> wrist position, palm down, fingers +x
     grasps: dict = field(default_factory=dict)  # object -> {fingers: [3], palm: [3], point: [3] (object frame)}
     goals: dict = field(default_factory=dict)  # segment label -> object -> {pos, rpy, relative_to}
+    reach_keyframe: str = "grasped"  # grasped: where the next grasp has closed; pre_grasp: the approach's end
+
+    def __post_init__(self):
+        if self.reach_keyframe not in _REACH_KEYFRAMES:
+            raise ConfigError(f"demo.reach_keyframe: {self.reach_keyframe!r} is not one of {_REACH_KEYFRAMES}")
+
+
+_REACH_KEYFRAMES = ("grasped", "pre_grasp")
 
 
 _PALM_CENTRE = np.array([0.045, 0.0, -0.013])  # palm surface centre in the hand frame (open skeleton)
@@ -201,6 +215,7 @@ def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
 
     frame = int(round(script.durations.get("start", 0.5) * fps))
     keyframes = []
+    closed_at = {}  # segment index -> the frame its grasp has closed (grasp_and_lift segments)
     for seg in task.segments:
         dur = int(round(script.durations[seg.stage] * fps))
         end = frame + dur
@@ -214,6 +229,7 @@ def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
                 key(s, end, pre, 0.0)
         elif seg.stage == "grasp_and_lift":
             mid, close = frame + int(0.4 * dur), frame + int(0.6 * dur)
+            closed_at[len(keyframes)] = close
             for n, s in acting.items():
                 closure, T_oh = grasp[n]
                 at = current[n] @ T_oh
@@ -252,6 +268,10 @@ def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
                 current[n] = targets[n]
         keyframes.append(Keyframe(end, seg.label))
         frame = end
+    if script.reach_keyframe == "grasped":
+        for i, seg in enumerate(task.segments[:-1]):
+            if seg.stage == "reach" and i + 1 in closed_at:
+                keyframes[i] = Keyframe(closed_at[i + 1], seg.label)
     T = frame + int(round(script.durations.get("hold", 0.5) * fps)) + 1
     holds += [h + [T - 1] for h in open_hold.values()]
 
