@@ -184,3 +184,33 @@ def test_the_topple_check_can_be_turned_off(sync_processed):
     td["action"] = torch.zeros(2, e.nu)
     out, _ = e.step_and_maybe_reset(td)
     assert not out["next", "terminated"].any()
+
+
+def test_the_reach_target_is_the_demos_palm_at_the_keyframe_carried_with_the_object(sync_processed):
+    """The robot at the prior's keyframe posture: palm on target. The peg (axis-symmetric) moved 5 cm and
+    turned: its target moves 5 cm and does not turn; the base turned 90 deg about z: its target turns with it."""
+    import math
+
+    e = env_for(sync_processed, n=3)
+    e.reset()
+    info = e.sim.info
+    kf = int(e.prior.seg_end[0])
+    qpos = e.sim.get("qpos").clone()
+    qpos[:, torch.as_tensor(info.actuator_qpos_adr)] = e.prior.q[kf].double()
+    peg, base = (next(o for o in info.objects if o.name == n) for n in ("peg", "base"))
+    qpos[1, peg.qpos_adr] += 0.05
+    qpos[1, peg.qpos_adr + 3:peg.qpos_adr + 7] = torch.tensor([math.cos(0.3), 0.0, 0.0, math.sin(0.3)])
+    qpos[2, base.qpos_adr + 3:base.qpos_adr + 7] = torch.tensor([math.cos(math.pi / 4), 0.0, 0.0, math.sin(math.pi / 4)])
+    e.sim.set("qpos", qpos)
+    e.sim.forward()
+    pq = e.subgoals.quantities(e.reader.read(), torch.zeros(3, dtype=torch.long))
+    p_peg = [p for p, (_, o) in enumerate(e.subgoals.pairs) if o == "peg"][0]
+    p_base = 1 - p_peg
+    assert pq.d_h2o[0].max() < 1e-4  # both palms on their targets: the keyframe with objects at s0
+    assert pq.d_h2o[1, p_peg] == pytest.approx(0.05, abs=1e-4) and pq.d_h2o[1, p_base] < 1e-4
+    # base turned 90 deg about its origin: the target swings round by |R off - off| = sqrt(2) |off_xy|
+    off = e.subgoals.reach_offset[0, p_base]
+    assert pq.d_h2o[2, p_base] == pytest.approx(math.sqrt(2) * float(off[:2].norm()), rel=1e-3)
+    reached, cond = e.subgoals.reached(pq, torch.zeros(3, dtype=torch.long), {"delta_reach": 0.01, "delta_lift": 0.05,
+                                                                              "delta_goal": 0.02})
+    assert reached.tolist() == [True, False, False]

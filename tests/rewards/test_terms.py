@@ -32,6 +32,13 @@ def test_dense_terms_match_table_2(ctx, builtin):
     assert torch.allclose(build("goal").value(ctx), torch.tensor([1 - math.tanh(1.0)] * 2))
 
 
+def test_reach_measures_the_palm_to_its_reach_target_when_given(ctx, builtin):
+    # world 0's palm sits on its target, world 1's is 0.3 m from it: the object's centre no longer counts
+    ctx.reach_target = torch.tensor([[0.3, 0.0, 0.05], [0.3, 0.0, 0.05]])
+    assert torch.allclose(build("reach").value(ctx), torch.tensor([1.0, 1 - math.tanh(1.0)]))
+    assert build("reach_bonus", threshold=0.05).value(ctx).tolist() == [1.0, 0.0]
+
+
 def test_bonuses_fire_on_their_thresholds(ctx, builtin):
     assert build("reach_bonus", threshold=0.05).value(ctx).tolist() == [0.0, 1.0]
     assert build("lift_bonus", threshold=0.05).value(ctx).tolist() == [0.0, 1.0]
