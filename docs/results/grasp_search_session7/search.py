@@ -11,14 +11,19 @@ fraction of the segment. Each sample is one open-loop replay (prior_replay.repla
 indexed by global time, no reset noise); the score is the peg's largest lift (lowest keypoint above
 its start; a peg lying on its side reads 0.012 m).
 """
-import json, sys, time
-import numpy as np, torch
+import json
+import sys
+import time
+
+import numpy as np
+import torch
 from hydra import compose, initialize_config_dir
+
 from demobot import plugin_loader
 from demobot.app import CONF_DIR
+from demobot.diagnostics.prior_replay import replay
 from demobot.envs.build import make_env
 from demobot.pipeline.artifact import load_processed
-from demobot.diagnostics.prior_replay import replay
 
 plugin_loader.load_builtin()
 proc, task, scene = sys.argv[1], sys.argv[2], sys.argv[3]
