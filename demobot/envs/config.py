@@ -11,7 +11,7 @@ class EnvConfig:
     decimation: int = 4  # physics substeps per control step (0.005 s physics -> 50 Hz control)
     segment_timeout: float = 2.0  # a segment fails after this many times its demo duration ...
     timeout_pad_s: float = 1.0  # ... plus this many seconds
-    delta_reach: float = 0.01  # m beyond the demo's own palm-to-object distance at the reach keyframe
+    delta_reach: float = 0.01  # m: the palm this close to the demo's palm at the reach keyframe, carried with the object
     delta_lift: float = 0.05  # m of the object's lowest keypoint above the table
     delta_goal: float = 0.02  # m mean keypoint distance; the goal_threshold curriculum overrides it
     drop_height: float = 0.01  # m: an object this low during an in-air goal segment was dropped

@@ -46,10 +46,10 @@ class SceneReader:
         qpos, qvel = sim.get("qpos"), sim.get("qvel")
         xpos, xquat, xipos = sim.get("xpos"), sim.get("xquat"), sim.get("xipos")
         sites = sim.get("site_xpos")
-        kp, com, surface, vel, pos_, quat_ = {}, {}, {}, {}, {}, {}
+        kp, com, surface, vel, obj_pos, obj_quat = {}, {}, {}, {}, {}, {}
         for name, o in self._obj.items():
             pos, quat = xpos[:, o.body].float(), xquat[:, o.body].float()
-            pos_[name], quat_[name] = pos, quat
+            obj_pos[name], obj_quat[name] = pos, quat
             kp[name] = sites[:, self.keypoint_sites[name]].float()
             com[name] = xipos[:, o.body].float()
             surface[name] = quat_apply(quat[:, None], self.surface_local[name][None]) + pos[:, None]
@@ -59,4 +59,4 @@ class SceneReader:
                 vel[name] = qvel[:, o.dof_adr:o.dof_adr + 6].float()
         return Readout(q=qpos[:, self.qpos_adr].float(), qd=qvel[:, self.dof_adr].float(),
                        palm=xpos[:, self.palm_bodies].float(), tips=xpos[:, self.tip_bodies].float(),
-                       kp=kp, com=com, surface=surface, vel=vel, pos=pos_, quat=quat_)
+                       kp=kp, com=com, surface=surface, vel=vel, pos=obj_pos, quat=obj_quat)

@@ -64,8 +64,7 @@ class SubGoals:
         moved = torch.cumsum((active & (stage != REACH)[:, None]).long(), 0) > 0  # [S, P] moved by segment i
         untouched = torch.cat([torch.ones(1, P, dtype=torch.bool), ~moved[:-1]])  # [S, P] not moved before i
         self.reach_offset = demo_reach_offsets(scene, prior, self.pairs, untouched).to(device)
-        objects = {o.name: o for o in info.objects}
-        self.symmetric = [objects[o].axis_symmetric for _, o in self.pairs]
+        self.symmetric = [info.object(o).axis_symmetric for _, o in self.pairs]
         goal_h = torch.stack([prior.goals[o][..., 2].min(-1).values for _, o in self.pairs], 1)  # [S, P]
         self.goal_height = (goal_h - self.table_top).to(device)
 
@@ -111,7 +110,6 @@ def demo_reach_offsets(scene, prior: MotionPrior, pairs, untouched: torch.Tensor
     """
     m, info = scene.model, scene.info
     d = mujoco.MjData(m)
-    objects = {o.name: o for o in info.objects}
     poses = prior.object_poses
     out = torch.zeros(prior.num_segments, len(pairs), 3)
     for i in range(prior.num_segments):
@@ -119,7 +117,7 @@ def demo_reach_offsets(scene, prior: MotionPrior, pairs, untouched: torch.Tensor
         d.qpos[:] = info.posture_qpos(prior.q[f].double().cpu().numpy(), {n: T[f] for n, T in poses.items()})
         mujoco.mj_kinematics(m, d)
         for p, (r, obj) in enumerate(pairs):
-            o = objects[obj]
+            o = info.object(obj)
             pos, rot = d.xpos[o.body].copy(), d.xmat[o.body].reshape(3, 3).copy()
             if untouched[i, p]:
                 pos = np.asarray(o.init_pos, float)

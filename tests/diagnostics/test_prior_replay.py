@@ -102,4 +102,5 @@ def test_segmented_replay_reports_the_episode_as_training_runs_it(sync_processed
     # how far each object moved is reported, not asserted here: the fixture's demo runs 5x faster than a
     # person, so its open hand comes down on the peg within the reach segment (63 mm; the full-speed demo
     # moves neither object there, docs/results/learning_log.md, session 7)
-    assert all(v >= 0 for m in rep["object_moved_mm_by_segment"].values() for v in m.values())
+    later = labels[labels.index(seg) + 1:]  # segments the episode never entered record no movement
+    assert all(m[s] == 0 for m in rep["object_moved_mm_by_segment"].values() for s in later)
