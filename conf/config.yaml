@@ -5,7 +5,7 @@ defaults:
   - actuator: ideal_pd
   - reset: success_gated
   - reward_term: [reach, grasp, goal, reach_bonus, lift_bonus, goal_bonus, sync_bonus, switch_bonus]
-  - curriculum: [goal_threshold, pre_grasp]
+  - curriculum: [goal_threshold, reach_threshold, pre_grasp]
   - hand_estimator: synthetic
   - object_estimator: icp
   - pose_refiner: peg_hole
@@ -57,6 +57,7 @@ train:                # stage `train`: residual PPO (demobot/rl/trainer.py)
 eval:                 # stage `eval`: episodes from randomized initial object poses (always from s0)
   episodes: 20
   num_envs: null      # null = one world per episode
+  thresholds: final   # final: every curriculum at its end (delta_goal 2 mm, delta_reach 1 cm); trained: the checkpoint's
   checkpoint: null    # a .pt file, a run folder, or auto (newest of this task/ablation/seed); null = this run's own (auto for stage=eval alone)
   video: true         # rollout.mp4 of the first episode (needs offscreen GL: MUJOCO_GL=egl)
   video_camera: front

@@ -35,7 +35,7 @@ BUILTIN_MODULES = (
     "demobot.actuators.ideal_pd", "demobot.actuators.dc_motor",
     "demobot.resets.initial", "demobot.resets.success_gated",
     "demobot.rewards.terms",
-    "demobot.curricula.goal_threshold", "demobot.curricula.pre_grasp",
+    "demobot.curricula.threshold_anneal", "demobot.curricula.pre_grasp",
     "demobot.tasks.assembly",
     "demobot.segment.keyframe",
     "demobot.objects.refine_none", "demobot.objects.refine_peg_hole", "demobot.objects.icp", "demobot.objects.foundationpose_import",

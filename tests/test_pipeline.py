@@ -100,6 +100,7 @@ def test_stage_all_trains_checkpoints_evaluates_renders_and_exports(processed):
     assert len(rows) == 3 and "subgoals_reached" in rows[0] and "reward/reach" in rows[0]
     assert sorted(p.name for p in (run / "checkpoints").glob("*.pt")) == ["ckpt_000001.pt", "ckpt_000002.pt"]
     assert ev["episodes"] == 2 and 0 <= ev["subgoals_reached_mean"] <= 5 and ev["policy"].endswith("ckpt_000002.pt")
+    assert "reach_success_rate" in rows[0] and "goal_success_rate" in rows[0]
     assert (run / "eval.md").is_file() and (run / "rollout.mp4").stat().st_size > 10_000
     for f in ("policy.ts", "policy.onnx", "policy.json"):
         assert (run / "policy" / f).is_file(), f
@@ -112,7 +113,10 @@ def test_standalone_eval_loads_a_named_run_and_refuses_to_guess(processed):
     ok = subprocess.run(base + ["stage=eval", f"eval.checkpoint={tmp}/run", f"hydra.run.dir={tmp}/eval_named",
                                 "eval.video=false"], cwd=ROOT, capture_output=True, text=True)
     assert ok.returncode == 0, ok.stderr[-2000:]
-    assert json.loads((tmp / "eval_named" / "eval.json").read_text())["policy"].endswith("ckpt_000002.pt")
+    named = json.loads((tmp / "eval_named" / "eval.json").read_text())
+    assert named["policy"].endswith("ckpt_000002.pt")
+    # eval.thresholds=final (default): sub-goals count at the curricula's ends, not where training got to
+    assert named["thresholds"]["delta_goal"] == pytest.approx(0.002)
     # alone, stage=eval looks for this task/ablation/seed's runs (train.resume_search): none under an empty cwd
     bad = subprocess.run(base + ["stage=eval", f"hydra.run.dir={tmp}/eval_none", f"train.resume_search=[{tmp}/nothing/*]"],
                          cwd=ROOT, capture_output=True, text=True)

@@ -7,3 +7,4 @@ goal_threshold:
   factor: 0.8
   promote_at: 0.8
   metric: goal_success_rate   # per iteration: goal segments completed / attempted (demobot/envs)
+  min_attempts: 20   # pool iterations until this many segments ended before deciding

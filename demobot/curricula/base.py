@@ -8,6 +8,9 @@ class Curriculum:
     def update(self, stats: dict) -> None:
         pass
 
+    def finish(self) -> None:
+        """Jump to the curriculum's end (evaluation asks for the task's final precision)."""
+
     def thresholds(self) -> dict:
         return {}
 

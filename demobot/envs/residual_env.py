@@ -26,6 +26,7 @@ from demobot.envs.rewards import pair_rewards
 from demobot.envs.step_graph import CapturedCall
 from demobot.envs.subgoals import GOAL, SubGoals
 from demobot.errors import ConfigError
+from demobot.tasks.spec import STAGE_TYPES
 
 
 class ResidualEnv(EnvBase):
@@ -81,7 +82,9 @@ class ResidualEnv(EnvBase):
         vel = [(f"{o}/velocity", 6) for o in self.reader.objects]
         goal = [(f"{o}/subgoal_keypoints", 3 * k) for o, k in self.reader.num_keypoints.items()]
         return ([("q", self.nu), ("qd", self.nu)] + kp + vel + [("segment_onehot", S), ("phase", 1),
-                ("a_demo", self.nu), ("a_demo_next", self.nu)] + goal)
+                ("a_demo", self.nu), ("a_demo_next", self.nu)] + goal
+                + [(f"{o}/palm", 3) for _, o in self.subgoals.pairs]
+                + [(f"{o}/palm_to_reach_target", 3) for _, o in self.subgoals.pairs])
 
     def _make_specs(self):
         n, dev = self.n, self.device
@@ -152,6 +155,10 @@ class ResidualEnv(EnvBase):
         parts += [rd.vel[o] for o in self.reader.objects]
         parts += [onehot, phase.unsqueeze(1), self.demo_action(), self.demo_action(self.dt)]
         parts += [(self.prior.goals[o][self.seg] - top).flatten(1) for o in self.reader.objects]
+        # where each hand is and where its reach target is: r_reach's and the reach sub-goal's quantity,
+        # which an MLP would otherwise have to compose from q (the arm's kinematics) and the keypoints
+        palm = self.subgoals.palms(rd)
+        parts += [(palm - top).flatten(1), (self.subgoals.reach_targets(rd, self.seg) - palm).flatten(1)]
         obs = torch.cat(parts, 1)
         return torch.nan_to_num(obs, nan=0.0, posinf=0.0, neginf=0.0)  # a faulted world is reset next
 
@@ -273,9 +280,8 @@ class ResidualEnv(EnvBase):
         self.ep_return += reward
         self.ep_len += 1
         done = terminated | truncated
-        in_goal = self.prior.seg_stage[seg] == GOAL
-        self.stats.step(reward, parts, fault, overflow, nan,
-                        goal_ok=done_seg & in_goal & ~fault, goal_fail=done & ~success & ~done_seg & in_goal)
+        self.stats.step(reward, parts, fault, overflow, nan, stage=self.prior.seg_stage[seg],
+                        seg_ok=done_seg & ~fault, seg_fail=done & ~success & ~done_seg)
         self.stats.episodes(done, self.seg + success.long(), self.start_seg, success, self.ep_return,
                             self.ep_len, fell | dropped, truncated)
         return (self.observe(rd), reward.unsqueeze(1), done.unsqueeze(1), terminated.unsqueeze(1),
@@ -330,7 +336,9 @@ class EpisodeStats:
         self.reward = z()
         self.term_sums = {k: z() for k in self.terms}
         self.faults, self.overflow, self.nan = z(), z(), z()
-        self.goal_ok, self.goal_fail = z(), z()
+        # per table-2 stage: segments completed / ended there unfinished (the threshold curricula's metrics)
+        self.stage_ok = torch.zeros(len(STAGE_TYPES), device=device)
+        self.stage_fail = torch.zeros(len(STAGE_TYPES), device=device)
         K, N = self.capacity, int(num_worlds)
         self._ring_done = torch.zeros(K, N, dtype=torch.bool, device=device)
         self._ring = {k: torch.zeros(K, N, dtype=t, device=device) for k, t in self._OUTCOMES}
@@ -339,7 +347,8 @@ class EpisodeStats:
         self.clear()
 
     def _sums(self) -> list[torch.Tensor]:
-        return [self.reward, *self.term_sums.values(), self.faults, self.overflow, self.nan, self.goal_ok, self.goal_fail]
+        return [self.reward, *self.term_sums.values(), self.faults, self.overflow, self.nan, self.stage_ok,
+                self.stage_fail]
 
     def clear(self):
         """Zero the sums in place and drop what the ring holds unread."""
@@ -349,9 +358,9 @@ class EpisodeStats:
         self._start, self._n = (self._start + self._n) % self.capacity, 0
         self._finished: list[dict] = []
 
-    def step(self, reward, parts, fault, overflow, nan, goal_ok, goal_fail):
-        self.goal_ok += goal_ok.sum()
-        self.goal_fail += goal_fail.sum()
+    def step(self, reward, parts, fault, overflow, nan, stage, seg_ok, seg_fail):
+        self.stage_ok.index_add_(0, stage, seg_ok.float())
+        self.stage_fail.index_add_(0, stage, seg_fail.float())
         self.reward += reward.sum()
         for k, v in parts.items():
             self.term_sums[k] += v.sum()
@@ -399,8 +408,10 @@ class EpisodeStats:
                **{f"reward/{k}": float(v) / n for k, v in self.term_sums.items()},
                "faults/worlds_reset": float(self.faults), "faults/overflow": float(self.overflow),
                "faults/nan": float(self.nan)}
-        attempts = float(self.goal_ok + self.goal_fail)
-        out["goal_success_rate"] = float(self.goal_ok) / attempts if attempts else 0.0  # drives goal_threshold
+        ok, attempts = self.stage_ok.tolist(), (self.stage_ok + self.stage_fail).tolist()
+        for name, k, a in zip(STAGE_TYPES, ok, attempts):  # reach_success_rate, ..., goal_success_rate
+            out[f"{name}_success_rate"] = k / a if a else 0.0  # drive reach_threshold and goal_threshold
+            out[f"{name}_attempts"] = a
         nan = float("nan")
         out.update({"episodes": 0, "subgoals_reached": nan, "subgoals_reached_all": nan, "success_rate": nan,
                     "episode_return": nan, "episode_length": nan, "dropped_rate": nan, "timeout_rate": nan})

@@ -51,6 +51,8 @@ class SubGoals:
             for p, (_, obj) in enumerate(self.pairs):
                 active[i, p] = obj in seg.objects
         self.active = active.to(device)  # [S, P]
+        # made once: indexing with a Python list is a host-to-device copy, which a CUDA graph cannot hold
+        self.pair_robots = torch.tensor([r for r, _ in self.pairs], dtype=torch.long, device=device)
         # [S, R]: robot r acts in segment i (it handles one of the segment's objects)
         acting = torch.zeros(S, len(robots), dtype=torch.bool)
         for i in range(S):
@@ -68,19 +70,29 @@ class SubGoals:
         goal_h = torch.stack([prior.goals[o][..., 2].min(-1).values for _, o in self.pairs], 1)  # [S, P]
         self.goal_height = (goal_h - self.table_top).to(device)
 
-    def quantities(self, r: Readout, seg: torch.Tensor) -> PairQuantities:
-        d_h2o, target, height, d_goal = [], [], [], []
-        for p, (rob, obj) in enumerate(self.pairs):
+    def reach_targets(self, r: Readout, seg: torch.Tensor) -> torch.Tensor:
+        """[N, P, 3] world: each pair's reach target in segments ``seg`` (its offset carried with the object)."""
+        target = []
+        for p, (_, obj) in enumerate(self.pairs):
             offset = self.reach_offset[seg, p]  # [N, 3]
             if not self.symmetric[p]:
                 offset = quat_apply(r.quat[obj], offset)
             target.append(r.pos[obj] + offset)
-            d_h2o.append(torch.linalg.norm(r.palm[:, rob] - target[-1], dim=-1))
+        return torch.stack(target, 1)
+
+    def palms(self, r: Readout) -> torch.Tensor:
+        """[N, P, 3] world: the palm of each pair's hand."""
+        return r.palm.index_select(1, self.pair_robots)
+
+    def quantities(self, r: Readout, seg: torch.Tensor) -> PairQuantities:
+        target = self.reach_targets(r, seg)
+        d_h2o = torch.linalg.norm(self.palms(r) - target, dim=-1)
+        height, d_goal = [], []
+        for _, obj in self.pairs:
             height.append(r.kp[obj][..., 2].min(-1).values - self.table_top)
             goal = self.prior.goals[obj][seg]  # [N, K, 3]
             d_goal.append(torch.linalg.norm(r.kp[obj] - goal, dim=-1).mean(-1))
-        return PairQuantities(torch.stack(d_h2o, 1), torch.stack(target, 1), torch.stack(height, 1),
-                              torch.stack(d_goal, 1))
+        return PairQuantities(d_h2o, target, torch.stack(height, 1), torch.stack(d_goal, 1))
 
     def reached(self, pq: PairQuantities, seg: torch.Tensor, thresholds: dict) -> tuple[torch.Tensor, torch.Tensor]:
         """([N] bool segment completed, [N, P] bool each pair's condition) for worlds in segments ``seg``."""

@@ -40,13 +40,31 @@ def _policy(cfg, env, run_dir: Path):
     if state is None:
         if cfg.train.enabled:
             warnings.warn(f"eval: no checkpoint in {run_dir}/checkpoints; evaluating the prior (zero residual)")
-        return (lambda obs: torch.zeros(obs.shape[0], env.nu, device=obs.device)), "prior replay (zero residual)"
+        return (lambda obs: torch.zeros(obs.shape[0], env.nu, device=obs.device)), "prior replay (zero residual)", None
     from demobot.rl.ppo import PPO
     from demobot.rl.trainer import ppo_config
 
     ppo = PPO(env.obs_dim, env.nu, ppo_config(cfg), env.device)
     ppo.load_state_dict(state["ppo"])
-    return ppo.act_inference, str(path)
+    return ppo.act_inference, str(path), state
+
+
+def _set_thresholds(cfg, env, state) -> None:
+    """``eval.thresholds``: ``final`` = every curriculum at its end (the task's precision: delta_goal 2 mm,
+    delta_reach 1 cm); ``trained`` = where the checkpoint's curricula had got to (the start for the prior)."""
+    from demobot.errors import ConfigError
+
+    mode = cfg.eval.get("thresholds", "final")
+    if mode == "final":
+        for cur in env.c.curricula.values():
+            cur.finish()
+    elif mode == "trained":
+        saved = (state or {}).get("env", {}).get("curricula", {})
+        for k, cur in env.c.curricula.items():
+            if k in saved:
+                cur.load_state_dict(saved[k])
+    else:
+        raise ConfigError(f"eval.thresholds={mode!r}: expected 'final' or 'trained'")
 
 
 def run_eval(cfg, run_dir: Path) -> dict:
@@ -58,10 +76,12 @@ def run_eval(cfg, run_dir: Path) -> dict:
     n = int(cfg.eval.num_envs or episodes)
     reset = {k: v for k, v in as_dict(cfg.reset).items() if k in ("pos_noise", "rot_noise")}
     env = make_env(cfg, min(n, episodes), processed_dir(cfg, run_dir), reset_cfg={"name": "initial", **reset})
-    policy, source = _policy(cfg, env, run_dir)
+    policy, source, state = _policy(cfg, env, run_dir)
+    _set_thresholds(cfg, env, state)
     res = evaluate(env, policy, episodes)
     frames = res.pop("qpos_world0")
-    summary = {"stage": "eval", "task": env.task.task_name, "policy": source, "sim": env.sim.name, **res}
+    summary = {"stage": "eval", "task": env.task.task_name, "policy": source, "sim": env.sim.name,
+               "thresholds": env.thresholds(), **res}
     if cfg.eval.video:
         from demobot.utils.video import RenderUnavailable, render_qpos
 
@@ -81,7 +101,8 @@ def run_eval(cfg, run_dir: Path) -> dict:
 
 def _markdown(s: dict) -> str:
     return (f"# Eval: {s['task']}\n\npolicy: {s['policy']}  \nsim: {s['sim']}  \n"
-            f"episodes: {s['episodes']} from randomized initial object poses (s0)\n\n"
+            f"episodes: {s['episodes']} from randomized initial object poses (s0)  \n"
+            f"thresholds: {', '.join(f'{k} {v * 100:.2g} cm' for k, v in sorted(s['thresholds'].items()))}\n\n"
             f"| sub-goals reached (mean ± std) | success rate |\n|---|---|\n"
             f"| {s['subgoals_reached_mean']:.2f} ± {s['subgoals_reached_std']:.2f} / {s['sub_goals']} | "
             f"{100 * s['success_rate']:.0f} % |\n\nper episode: {s['per_episode']['subgoals']}\n"

@@ -1,8 +1,8 @@
 import pytest
 import torch
 
-from demobot.curricula.goal_threshold import GoalThreshold
 from demobot.curricula.pre_grasp import PreGrasp
+from demobot.curricula.threshold_anneal import GoalThreshold, ReachThreshold
 from demobot.tasks.spec import STAGE_TYPES
 
 
@@ -24,3 +24,34 @@ def test_pre_grasp_holds_the_hand_open_in_reach_segments_only():
     out = PreGrasp().modify_targets(q, stage, torch.tensor([3, 4]), torch.tensor([0.0, 0.1]))
     assert out[0].tolist() == pytest.approx([0.7, 0.7, 0.7, 0.0, 0.1])
     assert out[1].tolist() == pytest.approx([0.7] * 5)
+
+
+def test_reach_threshold_anneals_delta_reach_on_reach_success_and_eval_jumps_to_its_end():
+    c = ReachThreshold()  # 5 cm -> 1 cm on reach_success_rate >= 0.8
+    assert c.thresholds() == {"delta_reach": pytest.approx(0.05)}
+    c.update({"goal_success_rate": 1.0, "reach_success_rate": 0.79})  # another stage's success does not count
+    assert c.thresholds()["delta_reach"] == pytest.approx(0.05)
+    c.update({"reach_success_rate": 0.8})
+    assert c.thresholds()["delta_reach"] == pytest.approx(0.04)
+    c.finish()
+    assert c.thresholds()["delta_reach"] == pytest.approx(0.01)
+
+
+def test_threshold_anneal_rejects_a_schedule_that_grows():
+    with pytest.raises(ValueError, match="ReachThreshold"):
+        ReachThreshold(start=0.01, end=0.05)
+
+
+def test_threshold_anneal_pools_iterations_until_enough_segments_ended():
+    c = ReachThreshold(min_attempts=20)
+    c.update({"reach_success_rate": 1.0, "reach_attempts": 1})  # 1 of 1: luck, not yet a decision
+    assert c.thresholds()["delta_reach"] == pytest.approx(0.05)
+    c.update({"reach_success_rate": 0.0, "reach_attempts": 9})  # pooled 1 of 10
+    c.update({"reach_success_rate": 1.0, "reach_attempts": 10})  # pooled 11 of 20 = 0.55 < 0.8: no promotion
+    assert c.thresholds()["delta_reach"] == pytest.approx(0.05) and c.pool_n == 0
+    c.update({"reach_success_rate": 0.9, "reach_attempts": 20})  # 18 of 20
+    assert c.thresholds()["delta_reach"] == pytest.approx(0.04)
+    c2 = ReachThreshold()
+    c.update({"reach_success_rate": 1.0, "reach_attempts": 5})
+    c2.load_state_dict(c.state_dict())  # a resumed run keeps the pool
+    assert (c2.delta, c2.pool_n) == (pytest.approx(0.04), 5.0)

@@ -20,7 +20,7 @@ def env(sync_processed):
 
 def test_specs_and_observation_layout(env):
     check_env_specs(env)
-    assert env.obs_dim == sum(k for _, k in env.obs_layout) == 268  # 46 q, 46 qd, 2 objects, 5 segments, ...
+    assert env.obs_dim == sum(k for _, k in env.obs_layout) == 280  # 46 q, 46 qd, 2 objects, 5 segments, ..., 2 palms and their reach targets
     td = env.reset()
     assert td["observation"].shape == (2, env.obs_dim) and torch.isfinite(td["observation"]).all()
 
@@ -82,6 +82,7 @@ def test_reaching_a_sub_goal_advances_pays_the_bonus_and_stores_the_state(sync_p
     # r_reach (dense, both pairs) + B_reach 50 per acting hand, paid on the completing step
     stats = e.stats.pop()
     assert stats["reward/reach_bonus"] == pytest.approx(100.0)
+    assert stats["reach_success_rate"] == 1.0 and stats["goal_success_rate"] == 0.0  # 2 of 2 reach segments done
     assert out["next", "reward"].min() > 100.0
     assert int(e.c.reset.count[0]) == 2  # both worlds' terminal states of segment 0 are in the buffer
 
@@ -101,6 +102,7 @@ def test_timeout_truncates_and_success_gated_reset_resumes_from_the_stored_state
     assert e.start_seg.tolist() == [1, 1] and e.seg.tolist() == [1, 1]  # p_init = 0: from S_0's terminal state
     ep = e.stats.pop()
     assert ep["timeout_rate"] == 1.0 and ep["subgoals_reached_all"] == 1.0
+    assert ep["reach_success_rate"] == 1.0 and ep["grasp_and_lift_success_rate"] == 0.0  # 2 reached, 2 lifts timed out
 
 
 def test_an_object_on_the_table_in_an_in_air_goal_segment_is_a_drop(sync_processed):
@@ -214,3 +216,8 @@ def test_the_reach_target_is_the_demos_palm_at_the_keyframe_carried_with_the_obj
     reached, cond = e.subgoals.reached(pq, torch.zeros(3, dtype=torch.long), {"delta_reach": 0.01, "delta_lift": 0.05,
                                                                               "delta_goal": 0.02})
     assert reached.tolist() == [True, False, False]
+    # the policy sees each palm's offset to its target: world 1's peg hand is 5 cm from it, along +x
+    obs, names = e.observe(), [n for n, _ in e.obs_layout]
+    i = sum(k for _, k in e.obs_layout[:names.index("peg/palm_to_reach_target")])
+    assert obs[1, i:i + 3].tolist() == pytest.approx([0.05, 0.0, 0.0], abs=1e-4)
+    assert obs[0, i:i + 3].abs().max() < 1e-4

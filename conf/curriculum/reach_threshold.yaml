@@ -1,0 +1,11 @@
+# Anneal delta_reach from 5 cm to 1 cm around the reach target as reaching gets reliable
+# (demobot/curricula/threshold_anneal.py; the same rule as goal_threshold).
+# One of a list of configs selected from this group: its content sits under its own name.
+reach_threshold:
+  name: reach_threshold
+  start: 0.05
+  end: 0.01     # = env.delta_reach's default: the precision eval asks for
+  factor: 0.8
+  promote_at: 0.8
+  metric: reach_success_rate   # per iteration: reach segments completed / attempted (demobot/envs)
+  min_attempts: 20   # pool iterations until this many segments ended before deciding

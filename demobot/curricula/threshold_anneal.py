@@ -1,0 +1,77 @@
+"""Threshold annealing (sec. 3.2): a sub-goal threshold from coarse to fine as its stage's success rises.
+
+Each time the success rate on the stage's segments (``metric``: completed / attempted) reaches ``promote_at``,
+the threshold shrinks by ``factor`` until it reaches ``end``. The rate is pooled over iterations until at least
+``min_attempts`` segments ended (the stats' ``<stage>_attempts``): with a few CPU worlds an iteration ends a
+handful of segments, and 1 of 1 would promote on luck; at thousands of worlds every iteration decides. Two
+entries use it:
+
+- ``curriculum=goal_threshold``: delta_goal, 5 cm to millimetre level (the report's curriculum); it bridges
+  early exploration and the precise final insertion.
+- ``curriculum=reach_threshold``: delta_reach, 5 cm to 1 cm around the reach target. The palm has to be
+  within 1 cm of the demo's grasp before the grasp segment starts; from randomized object poses that is
+  rarely met by exploration alone (sync: both palms at once), so the reach bonus and the segment switch
+  first come at 5 cm and tighten as reaching gets reliable (docs/results/learning_log.md, session 8).
+
+Evaluation uses ``finish()``: the threshold at ``end``, the precision the task asks for, whatever training got to.
+"""
+from demobot.curricula.base import Curriculum
+from demobot.curricula.registry import CURRICULUM
+
+
+class ThresholdAnneal(Curriculum):
+    threshold = ""  # the thresholds() key this entry controls (delta_reach, delta_goal)
+
+    def __init__(self, start: float, end: float, factor: float = 0.8, promote_at: float = 0.8, metric: str = "",
+                 min_attempts: int = 20):
+        if not (0 < end <= start and 0 < factor < 1):
+            raise ValueError(f"{type(self).__name__}: need 0 < end <= start and 0 < factor < 1, "
+                             f"got start={start}, end={end}, factor={factor}")
+        self.start, self.end, self.factor, self.promote_at, self.metric = start, end, factor, promote_at, metric
+        self.min_attempts = int(min_attempts)
+        self.attempts_key = metric.removesuffix("success_rate") + "attempts"  # reach_success_rate -> reach_attempts
+        self.delta = float(start)
+        self.pool_ok, self.pool_n = 0.0, 0.0  # segments completed / ended since the last decision
+
+    def update(self, stats: dict) -> None:
+        rate, n = float(stats.get(self.metric, 0.0)), stats.get(self.attempts_key)
+        if n is None:  # stats without attempt counts: this iteration's rate decides alone
+            self.pool_ok, self.pool_n = rate, 1.0
+        else:
+            self.pool_ok, self.pool_n = self.pool_ok + rate * float(n), self.pool_n + float(n)
+            if self.pool_n < self.min_attempts:
+                return
+        if self.pool_ok / self.pool_n >= self.promote_at:
+            self.delta = max(self.end, self.delta * self.factor)
+        self.pool_ok, self.pool_n = 0.0, 0.0
+
+    def finish(self) -> None:
+        self.delta = float(self.end)
+
+    def thresholds(self) -> dict:
+        return {self.threshold: self.delta}
+
+    def state_dict(self) -> dict:
+        return {"delta": self.delta, "pool_ok": self.pool_ok, "pool_n": self.pool_n}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.delta = float(state["delta"])
+        self.pool_ok, self.pool_n = float(state.get("pool_ok", 0.0)), float(state.get("pool_n", 0.0))
+
+
+@CURRICULUM.register("goal_threshold")
+class GoalThreshold(ThresholdAnneal):
+    threshold = "delta_goal"
+
+    def __init__(self, start: float = 0.05, end: float = 0.002, factor: float = 0.8, promote_at: float = 0.8,
+                 metric: str = "goal_success_rate", min_attempts: int = 20):
+        super().__init__(start, end, factor, promote_at, metric, min_attempts)
+
+
+@CURRICULUM.register("reach_threshold")
+class ReachThreshold(ThresholdAnneal):
+    threshold = "delta_reach"
+
+    def __init__(self, start: float = 0.05, end: float = 0.01, factor: float = 0.8, promote_at: float = 0.8,
+                 metric: str = "reach_success_rate", min_attempts: int = 20):
+        super().__init__(start, end, factor, promote_at, metric, min_attempts)
