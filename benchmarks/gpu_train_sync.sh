@@ -20,16 +20,22 @@ if [ "$PHASE" = 1 ]; then
   restore_warp_cache
   nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$R/card.txt"
   # the prior's replay runs beside the training (another process on the same GPU), not before it
-  python3 -m demobot "${common[@]}" stage=eval ablation=prior_only eval.episodes="$EPISODES" eval.video=false \
-    hydra.run.dir="$R/prior_only" > "$R/prior_only.log" 2>&1 &
+  # (final thresholds, then the curricula's start, which is where "trained" leaves the prior)
+  ( for th in final trained; do
+      python3 -m demobot "${common[@]}" stage=eval ablation=prior_only eval.episodes="$EPISODES" eval.video=false \
+        eval.thresholds=$th hydra.run.dir="$R/prior_only_$th"
+    done > "$R/prior_only.log" 2>&1 ) &
 fi
 python3 -m demobot "${common[@]}" stage=train train.num_envs="$N" train.iterations=100000 train.time_limit_s="$TRAIN_S" \
   train.checkpoint_every=10 train.keep_checkpoints=1 train.export=false train.resume="$([ "$PHASE" = 1 ] && echo null || echo "$R/train")" \
   hydra.run.dir="$R/train$PHASE" 2>&1 | tail -5
 pack
 ck=$(ls "$R"/train$PHASE/checkpoints/*.pt | tail -1)
-python3 -m demobot "${common[@]}" stage=eval eval.episodes="$EPISODES" eval.video=false eval.checkpoint="$ck" \
-  hydra.run.dir="$R/eval$PHASE" 2>&1 | tail -5
+# at the task's final thresholds (eval.thresholds=final, the default) and at those training had got to
+for th in final trained; do
+  python3 -m demobot "${common[@]}" stage=eval eval.episodes="$EPISODES" eval.video=false eval.checkpoint="$ck" \
+    eval.thresholds=$th hydra.run.dir="$R/eval${PHASE}_$th" 2>&1 | tail -3
+done
 cp "$ck" "${OUT:-/tmp/out}/"
 wait  # the prior's replay
 tail -3 "$R/prior_only.log" 2>/dev/null

@@ -5,7 +5,7 @@ defaults:
   - actuator: ideal_pd
   - reset: success_gated
   - reward_term: [reach, grasp, goal, reach_bonus, lift_bonus, goal_bonus, sync_bonus, switch_bonus]
-  - curriculum: [goal_threshold, reach_threshold, pre_grasp]
+  - curriculum: [goal_threshold, pre_grasp]   # +curriculum=reach_threshold adds the reach annealing (conf/curriculum/README.md)
   - hand_estimator: synthetic
   - object_estimator: icp
   - pose_refiner: peg_hole

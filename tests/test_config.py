@@ -46,12 +46,13 @@ def test_every_task_ablation_pair_composes(task, ablation, builtin):
 def test_ablations_switch_what_they_name():
     full = cfg("+task=sync")
     assert full.reset.name == "success_gated" and full.method.residual_clip == 0.25
-    assert set(full.curriculum) == {"goal_threshold", "reach_threshold", "pre_grasp"}
+    assert set(full.curriculum) == {"goal_threshold", "pre_grasp"}
     assert cfg("+task=sync", "ablation=no_reset").reset.name == "initial"
     assert cfg("+task=sync", "ablation=no_clip").method.residual_clip is None
     assert cfg("+task=sync", "ablation=no_prior").method.motion_prior is False
     assert cfg("+task=sync", "ablation=no_segment").method.temporal_segments is False
-    assert set(cfg("+task=sync", "ablation=no_pregrasp").curriculum) == {"goal_threshold", "reach_threshold"}
+    assert set(cfg("+task=sync", "ablation=no_pregrasp").curriculum) == {"goal_threshold"}
+    assert set(cfg("+task=sync", "+curriculum=reach_threshold").curriculum) == {"goal_threshold", "pre_grasp", "reach_threshold"}
 
 
 def test_every_config_group_option_names_a_registered_plugin(builtin):

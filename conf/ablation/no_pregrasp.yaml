@@ -1,4 +1,4 @@
 # @package _global_
 # "w/o pre grasp": the hand is not held open during reach segments.
 defaults:
-  - override /curriculum: [goal_threshold, reach_threshold]
+  - override /curriculum: [goal_threshold]
