@@ -18,7 +18,7 @@ def _state(e) -> dict:
         if buf is not None:
             out[f"reset/buffer{s}/qpos"] = buf.qpos
     st = e.stats
-    out.update({"stats/reward": st.reward, "stats/goal_ok": st.goal_ok, "stats/ring_done": st._ring_done,
+    out.update({"stats/reward": st.reward, "stats/stage_ok": st.stage_ok, "stats/ring_done": st._ring_done,
                 "stats/slot": st._slot, **{f"stats/ring/{k}": v for k, v in st._ring.items()},
                 **{f"stats/term/{k}": v for k, v in st.term_sums.items()}})
     return out
