@@ -22,3 +22,23 @@ restore_warp_cache() {
 pack_warp_cache() {
   tar cJf - --exclude='*.cpp' --exclude='*.o' --exclude='*.cu' --exclude='*.lto' -C "$1" . | split -b 15M - "$2"
 }
+
+# prepare_gpu_run DIR: the card and commit into DIR; tqdm into /tmp/site and the Warp cache restored once
+# per machine (a script that calls another, e.g. gpu_physics_and_train_one_call.sh -> gpu_train_sync.sh,
+# does not install and untar twice).
+prepare_gpu_run() {
+  mkdir -p "$1"
+  nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$1/card.txt"
+  git log -1 --format='%H %cd' > "$1/commit.txt" 2>/dev/null || true
+  [ -e /tmp/.demobot_gpu_prepared ] && return 0
+  python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl
+  restore_warp_cache
+  touch /tmp/.demobot_gpu_prepared
+}
+
+# physics_rows SECONDS WORLDS: issue 2's physics-only rows on the primitive-collider sync scene, mujoco_warp
+# at each world count against one CPU MuJoCo thread of this machine, into $OUT/prim (json + md)
+physics_rows() {
+  timeout "$1" python3 benchmarks/sim_throughput.py --scene .bench/sync_scene.pkl --backends mujoco_warp \
+    --worlds "$2" --seconds 2 --out "${OUT:-/tmp/out}/prim" 2>&1 | tail -12
+}

@@ -5,14 +5,8 @@
 # PRIM_S / TRAIN_S bound each part; results under $OUT/prim and $OUT/train (json + md each).
 set -uo pipefail
 source benchmarks/gpu_common.sh
-python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl
-mkdir -p "${OUT:-/tmp/out}"
-nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "${OUT:-/tmp/out}/card.txt"
-git log -1 --format='%H %cd' > "${OUT:-/tmp/out}/commit.txt" 2>/dev/null || true
-restore_warp_cache
-# physics only, primitive-collider sync scene: mujoco_warp against one CPU MuJoCo thread of this machine (always measured)
-timeout "${PRIM_S:-90}" python3 benchmarks/sim_throughput.py --scene .bench/sync_scene.pkl --backends mujoco_warp \
-  --worlds "${PRIM_WORLDS:-16384,32768,65536}" --seconds 2 --out "${OUT:-/tmp/out}/prim" 2>&1 | tail -12
+prepare_gpu_run "${OUT:-/tmp/out}"
+physics_rows "${PRIM_S:-90}" "${PRIM_WORLDS:-16384,32768,65536}"
 # the environment and training: eager vs CUDA graph, and the CPU backend on this machine for the ratio
 timeout "${TRAIN_S:-240}" python3 benchmarks/train_throughput.py --scene .bench/train_sync_scene.pkl \
   --processed .bench/processed_sync --worlds "${TRAIN_WORLDS:-4096,16384}" --cuda-graph --cpu-worlds 64 \

@@ -25,17 +25,13 @@ prior_only() {  # the prior's replay for one seed (it does not train)
   echo "prior_only seed $1: ${row:-no eval.md; log: $(tail -2 "$S/prior_only_seed$1.log")}"
 }
 if [ "$PHASE" = 1 ]; then
-  python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl
-  nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$S/card.txt"
-  git log -1 --format='%H %cd' > "$S/commit.txt" 2>/dev/null || true
-  restore_warp_cache
+  prepare_gpu_run "$S"
   # one process first: it compiles the Warp kernels into ~/.cache/warp, which every later job then loads
   first=${SEEDS%% *}; prior_only "$first"
   pack
   # issue 2's physics-only rows, alone on the GPU before the sweep starts (PRIM=1)
   if [ "${PRIM:-0}" = 1 ]; then
-    timeout "${PRIM_S:-120}" python3 benchmarks/sim_throughput.py --scene .bench/sync_scene.pkl --backends mujoco_warp \
-      --worlds "${PRIM_WORLDS:-16384,65536,32768}" --seconds 2 --out "${OUT:-/tmp/out}/prim" 2>&1 | tail -8
+    physics_rows "${PRIM_S:-120}" "${PRIM_WORLDS:-16384,65536,32768}"
   fi
   # the compiled kernels for the next fresh machine (files of at most 15 MB come back through $OUT)
   if [ "${WARPCACHE:-0}" = 1 ]; then

@@ -16,9 +16,7 @@ pack() { tar czf "${OUT:-/tmp/out}/runs_phase$PHASE.tgz" -C "$R" --exclude='*.pt
 common=(+task=sync sim=$SIM device=$DEVICE scene_file=.bench/train_sync_scene.pkl train.processed=.bench/processed_sync
         hydra.output_subdir=null)
 if [ "$PHASE" = 1 ]; then
-  python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl
-  restore_warp_cache
-  nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$R/card.txt"
+  prepare_gpu_run "$R"
   # the prior's replay runs beside the training (another process on the same GPU), not before it
   # (final thresholds, then the curricula's start, which is where "trained" leaves the prior)
   ( for th in final trained; do
