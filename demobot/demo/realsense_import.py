@@ -22,8 +22,11 @@ from demobot.demo.format import FORMAT, FRAME_NAME, DemoError, open_demo
 from demobot.errors import DemoBotError
 from demobot.utils.io import atomic_dir
 
-#: how long playback may stall before the recording counts as finished (ms)
+#: one wait for the next frame set (ms); a timeout ends the import only once the playback says it stopped
 _WAIT_MS = 2000
+#: how long a playback that has not stopped may deliver nothing before the import fails (s): a loaded machine
+#: can stall the decoder for seconds, and treating that as the end would write a truncated demo that looks whole
+_STALL_LIMIT_S = 60.0
 
 
 class RealSenseImportError(DemoBotError):
@@ -104,7 +107,8 @@ def import_realsense(bag_path, out_dir, keyframes, objects, T_world_cam=None, al
     except RuntimeError as e:
         raise RealSenseImportError(f"{bag_path}: not a readable RealSense recording ({e})") from None
     try:
-        profile.get_device().as_playback().set_real_time(False)  # decode every frame, not wall-clock paced
+        playback = profile.get_device().as_playback()
+        playback.set_real_time(False)  # decode every frame, not wall-clock paced
         kinds = {s.stream_type() for s in profile.get_streams()}
         for stream, what in ((rs.stream.color, "colour"), (rs.stream.depth, "depth")):
             if stream not in kinds:
@@ -122,11 +126,18 @@ def import_realsense(bag_path, out_dir, keyframes, objects, T_world_cam=None, al
             (tmp / "rgb").mkdir()
             (tmp / "depth").mkdir()
             (tmp / "meshes").mkdir()
-            stamps, numbers, n = [], [], 0
+            stamps, numbers, n, stalled_s = [], [], 0, 0.0
             while max_frames is None or n < max_frames:
                 ok, frames = pipe.try_wait_for_frames(_WAIT_MS)
                 if not ok:
-                    break
+                    if playback.current_status() == rs.playback_status.stopped:
+                        break
+                    stalled_s += _WAIT_MS / 1000.0
+                    if stalled_s >= _STALL_LIMIT_S:
+                        raise RealSenseImportError(f"{bag_path}: playback delivered nothing for {stalled_s:.0f} s "
+                                                   f"after frame set {n} but did not stop")
+                    continue
+                stalled_s = 0.0
                 if align is not None:
                     frames = align.process(frames)
                 color, depth = frames.get_color_frame(), frames.get_depth_frame()

@@ -167,11 +167,15 @@ class PPO:
 
         sums: dict[str, torch.Tensor] = {}
         steps = 0
+        kl_before_update = None
         for _ in range(cfg.num_learning_epochs):
             perm = torch.randperm(n, generator=self.generator).to(self.device)
             for idx in perm.tensor_split(num_mini_batches):
                 mb = flat[idx]
                 kl = self._kl(mb)
+                if kl_before_update is None:
+                    # before any gradient step: how far the normaliser moved the rollout policy by itself
+                    kl_before_update = float(kl)
                 if cfg.schedule == "adaptive":
                     # rsl_rl: the step about to be taken is sized by how far the policy already moved
                     self.learning_rate = adaptive_kl_lr(self.learning_rate, kl.item(), cfg.desired_kl)
@@ -201,6 +205,7 @@ class PPO:
 
         stats = {k: float(v / steps) for k, v in sums.items()}
         stats.update(
+            kl_before_update=kl_before_update,
             lr=self.learning_rate,
             value_mean=float(raw_values.mean()),
             return_mean=float(raw_returns.mean()),
