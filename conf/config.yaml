@@ -30,6 +30,7 @@ env:                  # the residual-RL environment (demobot/envs/config.py)
   decimation: 4       # physics substeps per control step: 0.005 s physics -> 50 Hz control
   segment_timeout: 2.0  # a segment fails after this many times its demo duration ...
   timeout_pad_s: 1.0  # ... plus this many seconds
+  timeout_terminal: true  # that timeout is a failure: terminated, not bootstrapped (false: truncated)
   delta_reach: 0.01   # m: the palm this close to its reach target (the demo's palm at the reach keyframe, carried with the object)
   delta_lift: 0.05    # m of the object's lowest keypoint above the table
   delta_goal: 0.02    # m mean keypoint distance (the goal_threshold curriculum overrides it)

@@ -11,6 +11,9 @@ class EnvConfig:
     decimation: int = 4  # physics substeps per control step (0.005 s physics -> 50 Hz control)
     segment_timeout: float = 2.0  # a segment fails after this many times its demo duration ...
     timeout_pad_s: float = 1.0  # ... plus this many seconds
+    # a segment's timeout ends the episode as terminated (no bootstrap): the phase observes the time in the
+    # segment, so the timeout is part of the task; false: truncated, valued as if the episode went on
+    timeout_terminal: bool = True
     delta_reach: float = 0.01  # m: the palm this close to the demo's palm at the reach keyframe, carried with the object
     delta_lift: float = 0.05  # m of the object's lowest keypoint above the table
     delta_goal: float = 0.02  # m mean keypoint distance; the goal_threshold curriculum overrides it

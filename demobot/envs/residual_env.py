@@ -5,7 +5,8 @@ executed joint target is a = a_demo + clip(Delta_a, +-residual_clip), clamped to
 tracked through the actuator plug-in every physics substep. An episode walks the prior's temporal
 segments: reaching segment i's sub-goal advances to i+1 (its terminal state is offered to the reset
 plug-in) and a_demo restarts from that segment's first frame; finishing the last segment is success;
-a segment that times out (truncated: bootstrapped) or drops its object (terminated) fails.
+a segment that times out or drops its object fails (terminated; ``env.timeout_terminal=false``
+makes a timeout truncated, bootstrapped).
 
 Observation (float32, see :attr:`obs_layout`): actuated q, q_dot, every object's keypoints (relative to
 the table top) and velocities, the one-hot segment id, the phase within the segment, the current and
@@ -274,8 +275,12 @@ class ResidualEnv(EnvBase):
             timeout = self.seg_t > self.seg_timeout[self.seg]
         else:
             timeout = self.sim.get("time").float() > self.episode_timeout
-        terminated = success | fault | fell | dropped
-        truncated = timeout & ~terminated
+        ended = success | fault | fell | dropped
+        timed_out = timeout & ~ended
+        # the time in the segment is observed (phase), so its timeout is part of the task: a failure whose
+        # future is nothing. Bootstrapping it values failing like going on (env.timeout_terminal).
+        terminated = ended | timed_out if self.cfg.timeout_terminal else ended
+        truncated = timed_out if not self.cfg.timeout_terminal else torch.zeros_like(timed_out)
         self.success.copy_(success)
         self.ep_return += reward
         self.ep_len += 1
@@ -283,7 +288,7 @@ class ResidualEnv(EnvBase):
         self.stats.step(reward, parts, fault, overflow, nan, stage=self.prior.seg_stage[seg],
                         seg_ok=done_seg & ~fault, seg_fail=done & ~success & ~done_seg)
         self.stats.episodes(done, self.seg + success.long(), self.start_seg, success, self.ep_return,
-                            self.ep_len, fell | dropped, truncated)
+                            self.ep_len, fell | dropped, timed_out)
         return (self.observe(rd), reward.unsqueeze(1), done.unsqueeze(1), terminated.unsqueeze(1),
                 truncated.unsqueeze(1))
 

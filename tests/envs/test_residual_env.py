@@ -87,9 +87,10 @@ def test_reaching_a_sub_goal_advances_pays_the_bonus_and_stores_the_state(sync_p
     assert int(e.c.reset.count[0]) == 2  # both worlds' terminal states of segment 0 are in the buffer
 
 
-def test_timeout_truncates_and_success_gated_reset_resumes_from_the_stored_state(sync_processed):
+@pytest.mark.parametrize("terminal", [True, False])
+def test_timeout_fails_the_episode_and_success_gated_reset_resumes_from_the_stored_state(sync_processed, terminal):
     e = env_for(sync_processed, "env.delta_reach=1.0", "reset.p_init=0.0", "env.segment_timeout=0.0",
-                "env.timeout_pad_s=0.05")
+                "env.timeout_pad_s=0.05", f"env.timeout_terminal={str(terminal).lower()}")
     td = e.reset()
     td["action"] = torch.zeros(2, e.nu)
     out, td = e.step_and_maybe_reset(td)  # reach completes at once -> segment 1 ("lift")
@@ -98,7 +99,9 @@ def test_timeout_truncates_and_success_gated_reset_resumes_from_the_stored_state
         out, td = e.step_and_maybe_reset(td)
         if out["next", "done"].all():
             break
-    assert out["next", "truncated"].all() and not out["next", "terminated"].any()
+    # terminal (default): the timeout is a failure with no future; else truncated and bootstrapped
+    assert out["next", "terminated" if terminal else "truncated"].all()
+    assert not out["next", "truncated" if terminal else "terminated"].any()
     assert e.start_seg.tolist() == [1, 1] and e.seg.tolist() == [1, 1]  # p_init = 0: from S_0's terminal state
     ep = e.stats.pop()
     assert ep["timeout_rate"] == 1.0 and ep["subgoals_reached_all"] == 1.0
