@@ -23,6 +23,12 @@ pack_warp_cache() {
   tar cJf - --exclude='*.cpp' --exclude='*.o' --exclude='*.cu' --exclude='*.lto' -C "$1" . | split -b 15M - "$2"
 }
 
+# source_hash: one sha1 over the package, configs and benchmarks (the same on the device and here)
+source_hash() {
+  find demobot conf benchmarks -type f \( -name '*.py' -o -name '*.yaml' -o -name '*.sh' \) | LC_ALL=C sort \
+    | xargs sha1sum | sha1sum | cut -c1-12
+}
+
 # prepare_gpu_run DIR: the card and commit into DIR; tqdm into /tmp/site and the Warp cache restored once
 # per machine (a script that calls another, e.g. gpu_physics_and_train_one_call.sh -> gpu_train_sync.sh,
 # does not install and untar twice).
@@ -30,6 +36,9 @@ prepare_gpu_run() {
   mkdir -p "$1"
   nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$1/card.txt"
   git log -1 --format='%H %cd' > "$1/commit.txt" 2>/dev/null || true
+  # the device's copy of .git can be older than the files it runs (session 9): the sources' hash, which
+  # `source_hash` gives here too, is what names the code
+  echo "source_hash $(source_hash)" >> "$1/commit.txt"
   [ -e /tmp/.demobot_gpu_prepared ] && return 0
   python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl
   restore_warp_cache

@@ -2,7 +2,7 @@
 # Issue 2's physics rows and issue 6's throughput rows in one short device call (for a session left with
 # device time for one call after staging). Runs ON the GPU machine from the project root, right after
 # `bash .whl/s2/install.sh`; carried in: .whl/s3, .bench (scenes, processed sync demo, Warp cache).
-# PRIM_S / TRAIN_S bound each part; results under $OUT/prim and $OUT/train (json + md each).
+# PRIM_S / TRAIN_S / PPO_S bound each part; results under $OUT/prim, $OUT/train and $OUT/ppo (json + md / txt).
 set -uo pipefail
 source benchmarks/gpu_common.sh
 prepare_gpu_run "${OUT:-/tmp/out}"
@@ -11,3 +11,7 @@ physics_rows "${PRIM_S:-90}" "${PRIM_WORLDS:-16384,32768,65536}"
 timeout "${TRAIN_S:-240}" python3 benchmarks/train_throughput.py --scene .bench/train_sync_scene.pkl \
   --processed .bench/processed_sync --worlds "${TRAIN_WORLDS:-4096,16384}" --cuda-graph --cpu-worlds 64 \
   --out "${OUT:-/tmp/out}/train" 2>&1 | tail -20
+# where the PPO update's time goes (synthetic rollouts, no env; ~1 min): the update was 70 % of a training
+# iteration in session 9
+timeout "${PPO_S:-90}" python3 benchmarks/ppo_update_profile.py --worlds "${PPO_WORLDS:-4096,16384}" --profile \
+  --out "${OUT:-/tmp/out}/ppo" 2>&1 | grep -v USDT | tail -5

@@ -13,7 +13,8 @@ timed after ``torch.cuda.synchronize()``.
 ``--cuda-graph``: each world count twice, the env calls launched one kernel at a time and replayed as
 CUDA graphs (``env.cuda_graph=true``, demobot/envs/step_graph.py), and a check that both give the same
 rollout: from one saved state, the same residuals for ``--check-steps`` steps, the largest observation
-difference and whether the done flags agree. ``--cpu-worlds 0`` skips the CPU backend.
+difference and whether the done flags agree, beside the same for two eager runs (mujoco_warp is not
+bitwise reproducible). ``--cpu-worlds 0`` skips the CPU backend.
 """
 from __future__ import annotations
 
@@ -53,10 +54,17 @@ def graph_check(env, steps: int) -> dict:
             out.append((stepped["next", "observation"].clone(), stepped["next", "done"].clone()))
         return out
 
-    eager, graph = rollout(False), rollout(True)
-    diff = max(float((e[0] - g[0]).abs().max()) for e, g in zip(eager, graph))
-    same_done = all(bool(torch.equal(e[1], g[1])) for e, g in zip(eager, graph))
+    def compare(a, b):
+        return (max(float((x[0] - y[0]).abs().max()) for x, y in zip(a, b)),
+                all(bool(torch.equal(x[1], y[1])) for x, y in zip(a, b)))
+
+    # eager twice as well: mujoco_warp's float atomics are not bitwise reproducible, and contacts amplify
+    # that, so the graph's difference means something only next to eager's own run-to-run difference
+    eager, eager_again, graph = rollout(False), rollout(False), rollout(True)
+    diff, same_done = compare(eager, graph)
+    diff_eager, same_done_eager = compare(eager, eager_again)
     return {"check_steps": steps, "max_obs_diff": diff, "done_flags_equal": same_done,
+            "eager_repeat_max_obs_diff": diff_eager, "eager_repeat_done_flags_equal": same_done_eager,
             "graphs_captured": env._step_call.captures + env._reset_call.captures}
 
 
