@@ -64,5 +64,8 @@ for a in $ABLATIONS; do
 done
 wait
 pack
+# the full method's policy (seed 0) for a rollout video rendered on the CPU machine (stage=eval sim=mujoco)
+ck=$(ls "$S"/sync/none/seed0/checkpoints/*.pt 2>/dev/null | tail -1)
+[ -n "$ck" ] && python3 scripts/policy_checkpoint.py "$ck" "${OUT:-/tmp/out}/policy_none_seed0_$(basename "$ck")"
 grep -H "subgoals_reached_mean" "$S"/sync/*/seed*/eval.json 2>/dev/null
 ls "$S"/sync/*/*

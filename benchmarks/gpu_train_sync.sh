@@ -34,7 +34,8 @@ for th in final trained; do
   python3 -m demobot "${common[@]}" stage=eval eval.episodes="$EPISODES" eval.video=false eval.checkpoint="$ck" \
     eval.thresholds=$th hydra.run.dir="$R/eval${PHASE}_$th" 2>&1 | tail -3
 done
-cp "$ck" "${OUT:-/tmp/out}/"
+# the full checkpoint (reset buffers of every world) is over the 16 MB a call brings back; its policy is not
+python3 scripts/policy_checkpoint.py "$ck" "${OUT:-/tmp/out}/policy_phase${PHASE}_$(basename "$ck")"
 wait  # the prior's replay
 tail -3 "$R/prior_only.log" 2>/dev/null
 # phase 2 resumes train/ (phase 1's run folder, moved there) and writes train2/

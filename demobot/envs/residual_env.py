@@ -210,6 +210,7 @@ class ResidualEnv(EnvBase):
         # A success (failed segment -1) has no predecessor to restart from.
         failed = torch.where(self.success, -1, self.seg)
         start = self.c.reset.reset(self.sim, mask, failed_segment=failed).to(self.device)
+        self.sim.clear_overflow(mask)  # a world restored from a stored state has not been through reset_data
         self.c.actuator.resample(mask)
         # the episode state is written in place (copy_), never reassigned: a captured CUDA graph of the
         # step reads and writes these same buffers on every replay (tests/envs/test_in_place_state.py)

@@ -50,6 +50,18 @@ def save_checkpoint(path, state: dict, iteration: int | None = None) -> Path:
     return path
 
 
+def save_policy_checkpoint(src, dst) -> Path:
+    """A checkpoint ``src`` without what only a resume needs (the worlds' states, the success-gated reset's
+    stored states, the last observation, RNG states): what ``stage=eval`` loads, a few MB whatever the world
+    count (4,096 worlds' reset buffers are ~57 MB, over what a GPU call brings back). Marked
+    ``policy_only``; training refuses to resume from it."""
+    state = load_checkpoint(src)
+    slim = {k: state[k] for k in ("iteration", "env_steps", "ppo", "task", "obs_dim") if k in state}
+    slim["env"] = {"curricula": state.get("env", {}).get("curricula", {})}
+    slim["policy_only"] = True
+    return save_checkpoint(dst, slim)
+
+
 def _fsync_dir(folder: Path) -> None:
     """Make the rename itself durable (a power loss could otherwise forget it); not possible everywhere."""
     try:

@@ -90,6 +90,9 @@ class Trainer:
     def load_state(self, state: dict) -> None:
         from demobot.rl.checkpoint import CheckpointError
 
+        if state.get("policy_only"):
+            raise CheckpointError("a policy-only checkpoint (save_policy_checkpoint) has no environment state to "
+                                  "resume from; evaluate it with stage=eval eval.checkpoint=<file>")
         if state.get("task") != self.env.task.task_name or state.get("obs_dim") != self.env.obs_dim:
             raise CheckpointError(f"checkpoint of task '{state.get('task')}' (obs {state.get('obs_dim')}) does not "
                                   f"fit task '{self.env.task.task_name}' (obs {self.env.obs_dim})")

@@ -127,6 +127,10 @@ class BatchedSim(ABC):
         m = mask.reshape((-1,) + (1,) * (view.dim() - 1))
         self.set(field, torch.where(m, value.to(device=view.device, dtype=view.dtype), view))
 
+    def clear_overflow(self, mask: torch.Tensor) -> None:
+        """Forget the overflow flags of the worlds where ``mask`` [N] holds (after they were reset or
+        restored). Backends whose flags are per step have nothing to clear."""
+
     @abstractmethod
     def reset(self, mask: torch.Tensor, forward: bool = True) -> None:
         """Worlds where ``mask`` [N] is true go to the home keyframe at rest with zero ctrl.

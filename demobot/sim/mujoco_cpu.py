@@ -56,10 +56,17 @@ class MujocoCPUSim(BatchedSim):
     def contact_count(self) -> torch.Tensor:
         return torch.tensor([d.ncon for d in self.datas], dtype=torch.int32)
 
+    _FULL = (mujoco.mjtWarning.mjWARN_CONTACTFULL, mujoco.mjtWarning.mjWARN_CNSTRFULL)
+
     def overflow(self) -> torch.Tensor:
         # CPU MuJoCo grows its arena; it only drops constraints when the arena itself is full.
-        bad = mujoco.mjtWarning.mjWARN_CONTACTFULL, mujoco.mjtWarning.mjWARN_CNSTRFULL
-        return torch.tensor([any(d.warning[w].number > 0 for w in bad) for d in self.datas])
+        return torch.tensor([any(d.warning[w].number > 0 for w in self._FULL) for d in self.datas])
+
+    def clear_overflow(self, mask: torch.Tensor) -> None:
+        # the warning counters only go back to zero in mj_resetData, which a restored world skips
+        for i in torch.as_tensor(mask, dtype=torch.bool).cpu().nonzero().flatten().tolist():
+            for w in self._FULL:
+                self.datas[i].warning[w].number = 0
 
     def nan(self) -> torch.Tensor:
         # mj_step resets a world whose state went bad (NaN/Inf/huge) and only warns, so the state seen

@@ -53,6 +53,11 @@ class MujocoWarpSim(BatchedSim):
         self._contact_world = wp.to_torch(c.worldid)
         self._nacon = wp.to_torch(self.d.nacon)
         self._overflow = wp.to_torch(self.d.overflow)
+        # mujoco_warp's overflow word also flags a solver that stopped at its iteration limit (ITERATIONS,
+        # LS_ITERATIONS): the state is still valid, and CPU MuJoCo does not flag it either. Only buffers
+        # that dropped contacts or constraints make a world's state wrong, a fault to reset.
+        ot = mjw.OverflowType
+        self._fault_bits = int(ot.ALL) & ~int(ot.ITERATIONS | ot.LS_ITERATIONS)
         self._key = torch.full((self.num_worlds,), -1, dtype=torch.int32, device=self.device)
         self._key_wp = wp.from_torch(self._key)
         self._graphs: dict[str, object] = {}
@@ -107,7 +112,12 @@ class MujocoWarpSim(BatchedSim):
         return counts.scatter_add_(0, w, active.int())
 
     def overflow(self) -> torch.Tensor:
-        return self._overflow != 0
+        return (self._overflow & self._fault_bits) != 0
+
+    def clear_overflow(self, mask: torch.Tensor) -> None:
+        # mujoco_warp ORs flags into the word and clears it only in reset_data: a world restored from a
+        # stored state (success-gated reset) would otherwise stay flagged and be reset again every step
+        self._overflow.masked_fill_(torch.as_tensor(mask, device=self.device, dtype=torch.bool), 0)
 
     # --- time ----------------------------------------------------------------------------------
     def step(self, nsubsteps: int = 1, control: Optional[Control] = None) -> None:

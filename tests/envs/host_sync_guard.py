@@ -16,7 +16,7 @@ import functools
 import torch
 
 _SYNCING = ("__bool__", "item", "__float__", "__int__", "__index__", "tolist", "nonzero", "cpu", "numpy")
-_SIM_METHODS = ("get", "set", "forward", "forward_kinematics", "reset", "nan", "overflow", "contact_count",
+_SIM_METHODS = ("get", "set", "forward", "forward_kinematics", "reset", "nan", "overflow", "clear_overflow", "contact_count",
                 "_bad_counts", "snapshot")
 
 

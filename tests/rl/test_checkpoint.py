@@ -163,3 +163,27 @@ def test_sigkill_mid_write_leaves_only_complete_checkpoints(tmp_path):
     for path in files:
         state = load_checkpoint(path)
         assert state["it"] == state["iteration"] and state["blob"].numel() == 4_000_000
+
+
+def test_policy_checkpoint_keeps_what_eval_loads_and_refuses_a_resume(tmp_path):
+    from demobot.rl.checkpoint import save_policy_checkpoint
+    from demobot.rl.ppo import PPO
+    from demobot.rl.trainer import Trainer
+
+    ppo = PPO(6, 2)
+    big = {"sim": {"qpos": torch.zeros(4096, 60)}, "reset": {"stored": torch.zeros(4096, 5, 200)},
+           "curricula": {"goal_threshold": {"delta": 0.03}}}
+    save_checkpoint(tmp_path / "ckpt_000007.pt", {"iteration": 7, "env_steps": 99, "ppo": ppo.state_dict(),
+                                                   "env": big, "td": {"observation": torch.zeros(4096, 6)},
+                                                   "task": "sync", "obs_dim": 6})
+    out = save_policy_checkpoint(tmp_path / "ckpt_000007.pt", tmp_path / "policy.pt")
+    slim = load_checkpoint(out)
+    assert slim["policy_only"] and slim["iteration"] == 7 and slim["obs_dim"] == 6
+    assert slim["env"] == {"curricula": {"goal_threshold": {"delta": 0.03}}}  # eval.thresholds=trained reads it
+    assert "td" not in slim and out.stat().st_size < (tmp_path / "ckpt_000007.pt").stat().st_size / 4
+    fresh = PPO(6, 2)
+    fresh.load_state_dict(slim["ppo"])  # what stage=eval does with it
+    obs = torch.randn(3, 6)
+    assert torch.equal(fresh.act_inference(obs), ppo.act_inference(obs))
+    with pytest.raises(CheckpointError, match="policy-only checkpoint"):
+        Trainer.load_state(None, slim)  # refused before anything is touched

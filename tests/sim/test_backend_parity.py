@@ -73,3 +73,18 @@ def test_warp_reset_mask_and_snapshot_restore(sync_scene, warp_sim):
     assert torch.allclose(warp_sim.get("qpos")[1], home, atol=1e-6)
     assert not torch.allclose(warp_sim.get("qpos")[0], home, atol=1e-3)
     assert float(warp_sim.get("time")[1]) == 0.0
+
+
+def test_warp_overflow_is_lost_buffers_not_solver_iteration_limits(warp_sim):
+    import mujoco_warp as mjw
+
+    ot = mjw.OverflowType
+    words = [0, ot.ITERATIONS, ot.LS_ITERATIONS | ot.ITERATIONS, ot.NEFC | ot.ITERATIONS]
+    warp_sim._overflow.copy_(torch.tensor([int(w) for w in words], dtype=warp_sim._overflow.dtype))
+    try:
+        # a solver stopped at its iteration limit leaves a valid state (CPU MuJoCo does not flag it either)
+        assert warp_sim.overflow().tolist() == [False, False, False, True]
+        warp_sim.clear_overflow(torch.tensor([False, False, False, True]))  # as after a restore into world 3
+        assert warp_sim._overflow.tolist() == [0, int(ot.ITERATIONS), int(ot.LS_ITERATIONS | ot.ITERATIONS), 0]
+    finally:
+        warp_sim._overflow.zero_()

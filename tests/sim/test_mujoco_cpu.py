@@ -52,6 +52,17 @@ def test_contacts_and_nan_flags(sync_scene):
     assert sim.nan().tolist() == [False, True]
 
 
+def test_overflow_flag_is_cleared_for_restored_worlds(sync_scene):
+    import mujoco
+
+    sim = MujocoCPUSim(sync_scene, num_worlds=2, nthread=1)
+    for d in sim.datas:  # as if both arenas had filled up
+        d.warning[mujoco.mjtWarning.mjWARN_CNSTRFULL].number = 1
+    assert sim.overflow().tolist() == [True, True]
+    sim.clear_overflow(torch.tensor([False, True]))  # world 1 was restored from a stored state
+    assert sim.overflow().tolist() == [True, False]
+
+
 def test_body_poses_are_batch_first(sync_scene):
     sim = MujocoCPUSim(sync_scene, num_worlds=4, nthread=2)
     r = sync_scene.info.robots[0]
