@@ -36,14 +36,17 @@ def evaluate(env, policy, episodes: int, record_world: int = 0) -> dict:
         if steps > max_steps:  # every segment times out, so this only guards against a broken env
             raise RuntimeError(f"eval: {episodes} episodes did not finish in {max_steps} steps")
     ep = {k: torch.cat([f[k] for f in env.stats.finished]) for k in env.stats.finished[0]}
-    # keep each world's first per_world episodes, then the first `episodes` of those in world order
-    keep = torch.zeros(len(ep["world"]), dtype=torch.bool)
-    seen = torch.zeros(n, dtype=torch.long)
-    for i, w in enumerate(ep["world"].tolist()):
+    # each world's first per_world episodes, then the first `episodes` of those in world order. `finished`
+    # is in the order episodes ended: cutting that list would keep the short episodes (early failures)
+    # and drop the long ones whenever per_world > 1
+    worlds = ep["world"].tolist()
+    seen = [0] * n
+    kept = []
+    for i, w in enumerate(worlds):
         if seen[w] < per_world:
-            keep[i] = True
+            kept.append(i)
             seen[w] += 1
-    idx = keep.nonzero().squeeze(1)[:episodes]
+    idx = torch.tensor(sorted(kept, key=lambda i: (worlds[i], i))[:episodes], dtype=torch.long)
     sub = ep["subgoals"][idx].float()
     env.stats.clear()
     return {
