@@ -47,7 +47,11 @@ prepare_gpu_run() {
 
 # physics_rows SECONDS WORLDS: issue 2's physics-only rows on the primitive-collider sync scene, mujoco_warp
 # at each world count against one CPU MuJoCo thread of this machine, into $OUT/prim (json + md)
+# (a third argument names the result folder, the rest go to sim_throughput.py: `physics_rows 60 65536 prim_small
+# --nconmax 32 --njmax 128`)
 physics_rows() {
-  timeout "$1" python3 benchmarks/sim_throughput.py --scene .bench/sync_scene.pkl --backends mujoco_warp \
-    --worlds "$2" --seconds 2 --out "${OUT:-/tmp/out}/prim" 2>&1 | tail -12
+  local seconds=$1 worlds=$2 dir=${3:-prim}
+  shift 3 2>/dev/null || shift $#
+  timeout "$seconds" python3 benchmarks/sim_throughput.py --scene .bench/sync_scene.pkl --backends mujoco_warp \
+    --worlds "$worlds" --seconds 2 --out "${OUT:-/tmp/out}/$dir" "$@" 2>&1 | tail -12
 }

@@ -7,6 +7,9 @@ set -uo pipefail
 source benchmarks/gpu_common.sh
 prepare_gpu_run "${OUT:-/tmp/out}"
 physics_rows "${PRIM_S:-90}" "${PRIM_WORLDS:-16384,32768,65536}"
+# the buffers at about twice the measured peaks (sync 15 contacts / 60 rows, docs/results/contact_peaks/)
+# against the defaults' 64 / 256, for issue 6's "buffers sized from measured peaks"
+physics_rows "${PRIM_SMALL_S:-60}" "${PRIM_SMALL_WORLDS:-65536}" prim_small --nconmax 32 --njmax 128
 # the environment and training: eager vs CUDA graph, and the CPU backend on this machine for the ratio
 timeout "${TRAIN_S:-240}" python3 benchmarks/train_throughput.py --scene .bench/train_sync_scene.pkl \
   --processed .bench/processed_sync --worlds "${TRAIN_WORLDS:-4096,16384}" --cuda-graph --cpu-worlds 64 \
