@@ -51,7 +51,7 @@ prepare_gpu_run() {
 # --nconmax 32 --njmax 128`)
 physics_rows() {
   local seconds=$1 worlds=$2 dir=${3:-prim}
-  shift 3 2>/dev/null || shift $#
+  shift $(( $# < 3 ? $# : 3 ))
   timeout "$seconds" python3 benchmarks/sim_throughput.py --scene .bench/sync_scene.pkl --backends mujoco_warp \
     --worlds "$worlds" --seconds 2 --out "${OUT:-/tmp/out}/$dir" "$@" 2>&1 | tail -12
 }

@@ -71,9 +71,7 @@ def time_update(cfg: PPOConfig, n: int, device: torch.device, obs_dim: int = OBS
         ppo.update(batch)
         _sync(device)
         best_u = min(best_u, time.perf_counter() - t0)
-    samples = n * cfg.num_steps_per_env
-    steps = cfg.num_learning_epochs * max(1, min(cfg.num_mini_batches, samples // max(1, cfg.min_mini_batch_size)))
-    return best_u, best_r, steps
+    return best_u, best_r, cfg.num_learning_epochs * cfg.mini_batches(n * cfg.num_steps_per_env)
 
 
 def profile_update(cfg: PPOConfig, n: int, device: torch.device, path: Path) -> None:

@@ -280,8 +280,10 @@ class ResidualEnv(EnvBase):
         timed_out = timeout & ~ended
         # the time in the segment is observed (phase), so its timeout is part of the task: a failure whose
         # future is nothing. Bootstrapping it values failing like going on (env.timeout_terminal).
-        terminated = ended | timed_out if self.cfg.timeout_terminal else ended
-        truncated = timed_out if not self.cfg.timeout_terminal else torch.zeros_like(timed_out)
+        if self.cfg.timeout_terminal:
+            terminated, truncated = ended | timed_out, torch.zeros_like(timed_out)
+        else:
+            terminated, truncated = ended, timed_out
         self.success.copy_(success)
         self.ep_return += reward
         self.ep_len += 1

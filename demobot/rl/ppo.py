@@ -64,6 +64,11 @@ class PPOConfig:
     init_noise_std: float = 0.1
     seed: int = 0  # minibatch shuffling only; action sampling draws from torch's global generator
 
+    def mini_batches(self, samples: int) -> int:
+        """How many minibatches an update splits ``samples`` into (``num_mini_batches``, fewer where a
+        minibatch would fall below ``min_mini_batch_size``)."""
+        return max(1, min(self.num_mini_batches, samples // max(1, self.min_mini_batch_size)))
+
 
 def gaussian_kl(loc_old: torch.Tensor, scale_old: torch.Tensor, loc: torch.Tensor, scale: torch.Tensor) -> torch.Tensor:
     """KL(old || new) of diagonal Gaussians, summed over the action dimension: [B, A] x 4 -> [B]."""
@@ -163,7 +168,7 @@ class PPO:
             data["value_target"] = self.value_normalizer(raw_returns)
         flat = data.select(*_TRAIN_KEYS).reshape(-1)
         n = flat.numel()
-        num_mini_batches = max(1, min(cfg.num_mini_batches, n // max(1, cfg.min_mini_batch_size)))
+        num_mini_batches = cfg.mini_batches(n)
 
         sums: dict[str, torch.Tensor] = {}
         steps = 0
