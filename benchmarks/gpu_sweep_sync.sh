@@ -10,6 +10,8 @@
 # readable by `python -m demobot.report <unpacked folder>` (layout <sweep>/sync/<ablation>/seed<N>/).
 set -uo pipefail
 source benchmarks/gpu_common.sh
+# the jobs share 16 cores: one CPU thread each (their tensors live on the GPU)
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 PHASE=${PHASE:-1}; N=${N:-1024}; TRAIN_S=${TRAIN_S:-300}; EPISODES=${EPISODES:-256}
 SEEDS=${SEEDS:-"0 1 2"}
 ABLATIONS=${ABLATIONS:-"none no_prior no_clip no_pregrasp no_segment no_reset"}  # rl_only = no_prior (conf/ablation)
@@ -32,6 +34,8 @@ if [ "$PHASE" = 1 ]; then
   # issue 2's physics-only rows, alone on the GPU before the sweep starts (PRIM=1)
   if [ "${PRIM:-0}" = 1 ]; then
     physics_rows "${PRIM_S:-120}" "${PRIM_WORLDS:-16384,65536,32768}"
+    # the buffers at about twice the measured peaks (sync 15 contacts / 60 rows, docs/results/contact_peaks/)
+    [ -n "${PRIM_SMALL_WORLDS:-}" ] && physics_rows "${PRIM_SMALL_S:-70}" "$PRIM_SMALL_WORLDS" prim_small --nconmax 32 --njmax 128
   fi
   # the compiled kernels for the next fresh machine (files of at most 15 MB come back through $OUT)
   if [ "${WARPCACHE:-0}" = 1 ]; then

@@ -52,7 +52,8 @@ def find_missing(jobs: list[Job], expected: set | None = None) -> list[dict]:
             why.append(f"no {METRICS}")
         elif j.trains and j.train_summary is None and not j.failed:
             why.append(f"training not finished (no {TRAIN_SUMMARY}; {j.iterations} iterations so far)")
-        if j.trains and j.rows and j.iterations < most.get(j.task, 0):
+        time_boxed = bool(j.train_summary and j.train_summary.get("stopped"))  # all jobs had the same time
+        if j.trains and j.rows and j.iterations < most.get(j.task, 0) and not time_boxed:
             why.append(f"fewer iterations than the others: {j.iterations} of {most[j.task]}")
         if j.eval is None:
             why.append(f"no {EVAL} (run stage=eval on the sweep)")

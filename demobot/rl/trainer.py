@@ -116,6 +116,7 @@ class Trainer:
         every = max(1, int(self.tcfg.checkpoint_every))
         limit = self.tcfg.get("time_limit_s")  # stop cleanly (checkpoint, summary) before a machine's limit
         start = time.perf_counter()
+        self.stopped_by_time_limit = False
         bar = tqdm(range(self.iteration, total), initial=self.iteration, total=total, unit="it",
                    desc=f"train {self.env.task.task_name} ({self.env.sim.name}, {self.env.n} worlds)")
         for _ in bar:
@@ -144,6 +145,7 @@ class Trainer:
             if self.iteration % every == 0 or self.iteration == total or out_of_time:
                 self.ckpt.save(self.iteration, self.state())
             if out_of_time:
+                self.stopped_by_time_limit = True
                 log.info("train.time_limit_s=%s reached at iteration %d; resume with train.resume", limit,
                          self.iteration)
                 break

@@ -53,6 +53,8 @@ def run_train(cfg, run_dir: Path) -> dict:
                "final": {k: last.get(k) for k in ("subgoals_reached", "success_rate", "fps/env_steps_per_s")},
                # the sweepers' objective: mean sub-goals reached over the last 10 iterations that ended episodes
                "objective": float(sum(ended[-10:]) / len(ended[-10:])) if ended else 0.0}
+    if trainer.stopped_by_time_limit:  # a time-boxed sweep: fewer iterations than a faster job is not behind
+        summary["stopped"] = f"train.time_limit_s={cfg.train.time_limit_s}"
     if cfg.train.get("export", True):
         from demobot.rl.export import export_policy
         from demobot.rl.policy import actor_mean_module

@@ -173,3 +173,11 @@ def test_the_report_reads_metrics_as_the_logger_does(sweep):
     assert len(fast) == len(full) == 8
     for a, b in zip(fast, full):
         assert set(a) == set(COLUMNS) and np.allclose([a[c] for c in COLUMNS], [b[c] for c in COLUMNS], equal_nan=True)
+
+
+def test_time_boxed_job_with_fewer_iterations_is_not_behind(sweep):
+    # a sweep given the same train.time_limit_s per job: a slower job ends with fewer iterations, complete
+    d = job_dir(sweep, "sync", "no_prior", 1)
+    write_json(d / "train_summary.json", {"stage": "train", "iterations": 6, "stopped": "train.time_limit_s=300"})
+    missing = {(m["task"], m["ablation"], m["seed"]) for m in build_report(sweep, smooth=1, last=3)["missing"]}
+    assert ("sync", "no_prior", 1) not in missing and ("sync", "no_reset", 1) in missing

@@ -1,5 +1,6 @@
 """A training run SIGKILLed after a checkpoint and resumed logs the same metrics as one never interrupted."""
 import csv
+import json
 import os
 import signal
 import subprocess
@@ -52,3 +53,10 @@ def test_a_corrupt_checkpoint_is_a_one_line_error(sync_processed, tmp_path):
     p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 2
     assert p.stderr.strip().splitlines()[-1].startswith("demobot: error:") and str(bad) in p.stderr
+
+
+def test_a_time_limit_stops_with_a_checkpoint_and_the_summary_says_so(sync_processed, tmp_path):
+    _train(sync_processed, tmp_path / "boxed", "train.time_limit_s=0")  # out of time after the first iteration
+    summary = json.loads((tmp_path / "boxed" / "train_summary.json").read_text())
+    assert summary["iterations"] == 1 and summary["stopped"] == "train.time_limit_s=0"
+    assert (tmp_path / "boxed" / "checkpoints" / "ckpt_000001.pt").is_file()
