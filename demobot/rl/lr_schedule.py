@@ -1,6 +1,8 @@
 """Learning-rate rules for PPO."""
 from __future__ import annotations
 
+import torch
+
 
 def adaptive_kl_lr(lr: float, kl: float, desired_kl: float, factor: float = 1.5, min_lr: float = 1e-5,
                    max_lr: float = 1e-2) -> float:
@@ -15,3 +17,19 @@ def adaptive_kl_lr(lr: float, kl: float, desired_kl: float, factor: float = 1.5,
     if 0.0 < kl < desired_kl / 2.0:
         return min(lr * factor, max_lr)
     return lr
+
+
+def adaptive_kl_lr_(lr: torch.Tensor, kl: torch.Tensor, desired_kl: float, factor: float = 1.5,
+                    min_lr: float = 1e-5, max_lr: float = 1e-2) -> torch.Tensor:
+    """:func:`adaptive_kl_lr` on the device, written into the 0-dim ``lr`` in place and returned.
+
+    No value leaves the device (``torch.where`` instead of ``if``), so it runs inside a captured CUDA graph.
+    The KL is compared in float64, as the float rule compares ``kl.item()``; a float64 ``lr`` then follows
+    the float rule's numbers exactly.
+    """
+    kl = kl.to(torch.float64)
+    shrink = (lr / factor).clamp(min=min_lr)
+    grow = (lr * factor).clamp(max=max_lr)
+    new = torch.where(kl > 2.0 * desired_kl, shrink,
+                      torch.where((kl > 0.0) & (kl < desired_kl / 2.0), grow, lr))
+    return lr.copy_(new)
