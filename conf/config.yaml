@@ -81,6 +81,7 @@ ppo:                  # report table 4 (demobot/rl/ppo.py: PPOConfig)
   empirical_normalization: true
   value_normalization: true
   init_noise_std: 0.1
+  cuda_graph: false    # GPU: replay the update's minibatch step from a captured CUDA graph (less host overhead)
 
 scene_file: null      # a scene written by Scene.save (machines without the URDF assets); null = build it
 

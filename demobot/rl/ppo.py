@@ -11,9 +11,14 @@ Value normalisation: the critic network predicts values in the units of ``value_
 ``EmpiricalNormalizer(1)`` over the value targets). GAE runs on the denormalised values (``critic_raw``),
 and the value loss compares the network output with the normalised targets, so the loss scale stays
 near one whatever the reward scale.
+
+CUDA graph (``PPOConfig.cuda_graph``): a minibatch step costs about 10 ms on an H100 whatever its size,
+which is host time (TorchRL, tensordict, Adam, the per-step ``kl.item()``). With the flag, the step reads
+nothing back to the host, so it can be captured once and replayed; see :meth:`PPO.update`.
 """
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 import torch
@@ -24,7 +29,7 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.objectives import ClipPPOLoss
 from torchrl.objectives.value import GAE
 
-from demobot.rl.lr_schedule import adaptive_kl_lr
+from demobot.rl.lr_schedule import adaptive_kl_lr, adaptive_kl_lr_
 from demobot.rl.normalizer import EmpiricalNormalizer
 from demobot.rl.policy import (
     LOG_PROB_KEY,
@@ -33,8 +38,16 @@ from demobot.rl.policy import (
     build_actor_critic,
 )
 
+log = logging.getLogger(__name__)
+
 # the per-sample fields one minibatch step needs (the rest of the rollout is only for GAE)
 _TRAIN_KEYS = ("observation", "action", LOG_PROB_KEY, "loc", "scale", "advantage", "value_target", "state_value")
+# what one minibatch step reports, in the order of its stats vector
+_STEP_STATS = ("loss_policy", "loss_value", "loss_entropy", "entropy", "kl", "clip_fraction", "value_clip_fraction",
+               "explained_variance")
+# real training steps run uncaptured before a capture (PyTorch's recipe: cuBLAS handles, autograd's and Adam's
+# lazily built state, the allocator), on a side stream
+_WARMUP_STEPS = 3
 
 
 @dataclass
@@ -63,6 +76,9 @@ class PPOConfig:
     activation: str = "elu"
     init_noise_std: float = 0.1
     seed: int = 0  # minibatch shuffling only; action sampling draws from torch's global generator
+    # minibatch steps with no host synchronisation, captured in a CUDA graph on a GPU (uncaptured on the CPU,
+    # where it is the same arithmetic as the default path); falls back to that path if capture fails
+    cuda_graph: bool = False
 
     def mini_batches(self, samples: int) -> int:
         """How many minibatches an update splits ``samples`` into (``num_mini_batches``, fewer where a
@@ -74,6 +90,29 @@ def gaussian_kl(loc_old: torch.Tensor, scale_old: torch.Tensor, loc: torch.Tenso
     """KL(old || new) of diagonal Gaussians, summed over the action dimension: [B, A] x 4 -> [B]."""
     return (torch.log(scale / scale_old) + (scale_old.square() + (loc_old - loc).square()) / (2.0 * scale.square())
             - 0.5).sum(-1)
+
+
+class _ClipPPOLoss(ClipPPOLoss):
+    """TorchRL's ``ClipPPOLoss`` without its two host synchronisations per call (same values), so a step can
+    be captured in a CUDA graph and the host need not wait for the GPU.
+
+    - ``_get_entropy`` checks ``entropy.isfinite().all()`` on the host to fall back to a Monte-Carlo
+      estimate; the actor's ``IndependentNormal`` has a closed-form entropy, finite for any finite
+      positive scale, so it is used as it is.
+    - ``loss_critic`` tests ``if self.clip_value:``, a device buffer; a float tests the same on the host.
+
+    (TorchRL switches torch.distributions' argument validation off when it is imported, which would
+    otherwise be a host synchronisation for every distribution built and every ``log_prob``.)
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        clip_value = self._buffers.pop("clip_value", None)
+        if clip_value is not None:
+            self.clip_value = float(clip_value)
+
+    def _get_entropy(self, dist, adv_shape: torch.Size) -> torch.Tensor:
+        return dist.entropy().unsqueeze(-1)
 
 
 class PPO:
@@ -89,7 +128,8 @@ class PPO:
         actor, critic: the TorchRL modules (see :func:`build_actor_critic`).
         obs_normalizer, value_normalizer: the running normalisers.
         critic_raw: the critic in reward units (critic -> ``value_normalizer.inverse``), what GAE evaluates.
-        learning_rate: the current (adapted) learning rate.
+        learning_rate: the current (adapted) learning rate, a float (on the sync-free path the steps use a
+            device copy, read back at the end of each update).
         training_mode: when True, :meth:`act` updates the observation normaliser.
     """
 
@@ -108,7 +148,7 @@ class PPO:
         # GAE's default terminated/done semantics: done cuts the lambda-recursion, only terminated stops the
         # bootstrap, so a time-out (truncated, not terminated) bootstraps from V(("next", "observation")).
         self.gae = GAE(gamma=cfg.gamma, lmbda=cfg.lam, value_network=self.critic_raw, device=self.device)
-        self.loss = ClipPPOLoss(
+        self.loss = _ClipPPOLoss(
             self.actor, self.critic,
             clip_epsilon=cfg.clip_param,
             entropy_coeff=cfg.entropy_coef,
@@ -121,7 +161,19 @@ class PPO:
         )
         self.params = list({id(p): p for p in [*self.actor.parameters(), *self.critic.parameters()]}.values())
         self.learning_rate = float(cfg.learning_rate)
-        self.optimizer = torch.optim.Adam(self.params, lr=self.learning_rate)
+        # the sync-free path: the learning rate a 0-dim device tensor that Adam reads and the adaptive rule
+        # writes in place (float64: the float rule's numbers exactly); captured in a CUDA graph on a GPU, where
+        # Adam must keep its step counts on the device too (capturable, which torch refuses on the CPU)
+        self._sync_free = cfg.cuda_graph
+        self._capture = cfg.cuda_graph and self.device.type == "cuda"
+        self._lr = torch.tensor(self.learning_rate, dtype=torch.float64, device=self.device)
+        self.optimizer = torch.optim.Adam(self.params, lr=self._lr if self._sync_free else self.learning_rate,
+                                          capturable=self._capture)
+        self._batch: TensorDictBase | None = None  # static full-batch buffers the step gathers from ...
+        self._idx: torch.Tensor | None = None  # ... by this static index
+        self._graph: tuple[torch.cuda.CUDAGraph, torch.Tensor] | None = None  # (graph, its stats output)
+        self._warmup_left = _WARMUP_STEPS
+        self._warned_uneven = False
         self.generator = torch.Generator().manual_seed(cfg.seed)
         self.training_mode = True
 
@@ -155,7 +207,20 @@ class PPO:
         return self.gae(batch)
 
     def update(self, batch: TensorDictBase) -> dict[str, float]:
-        """One PPO update on a rollout ``batch`` [N, T]; returns the mean of each statistic over minibatches."""
+        """One PPO update on a rollout ``batch`` [N, T]; returns the mean of each statistic over minibatches.
+
+        GAE and value normalisation, then ``num_learning_epochs`` x ``num_mini_batches`` minibatch steps, each:
+        the minibatch's KL under the current parameters, the adaptive-KL learning rate from it (rsl_rl's
+        order), then loss, backward, gradient clipping and Adam.
+
+        Default path: the learning rate is a float, so each step reads the KL back to the host.
+        Sync-free path (``cfg.cuda_graph``): the rate is a device tensor updated with ``torch.where``, the
+        minibatch is gathered inside the step from static copies of the batch by a static index, and the
+        statistics stay on the device until the end of the update. On a GPU the step is captured in a CUDA
+        graph after a few uncaptured (real) steps and replayed for every later step, in later updates too;
+        it is re-captured when the batch size changes or after :meth:`load_state_dict`. A batch that does
+        not split into equal minibatches takes the default path; a failed capture switches to it for good.
+        """
         cfg = self.cfg
         data = self.compute_returns(batch)
         with torch.no_grad():
@@ -169,54 +234,148 @@ class PPO:
         flat = data.select(*_TRAIN_KEYS).reshape(-1)
         n = flat.numel()
         num_mini_batches = cfg.mini_batches(n)
+        sync_free = self._sync_free and self._prepare_sync_free(flat, num_mini_batches)
+        for group in self.optimizer.param_groups:
+            group["lr"] = self._lr if sync_free else self.learning_rate
+        # every epoch's permutation up front: one host-to-device copy (a synchronisation) instead of one per epoch
+        perms = torch.stack([torch.randperm(n, generator=self.generator)
+                             for _ in range(cfg.num_learning_epochs)]).to(self.device)
 
-        sums: dict[str, torch.Tensor] = {}
-        steps = 0
+        sums = torch.zeros(len(_STEP_STATS), device=self.device)
         kl_before_update = None
-        for _ in range(cfg.num_learning_epochs):
-            perm = torch.randperm(n, generator=self.generator).to(self.device)
+        for perm in perms:
             for idx in perm.tensor_split(num_mini_batches):
-                mb = flat[idx]
-                kl = self._kl(mb)
+                if sync_free and self._sync_free:  # (a failed capture turns the latter off mid-update)
+                    self._idx.copy_(idx)
+                    step_stats = self._replay_or_capture() if self._capture else self._sync_free_step()
+                else:
+                    step_stats = self._eager_step(flat[idx])
+                sums += step_stats
                 if kl_before_update is None:
                     # before any gradient step: how far the normaliser moved the rollout policy by itself
-                    kl_before_update = float(kl)
-                if cfg.schedule == "adaptive":
-                    # rsl_rl: the step about to be taken is sized by how far the policy already moved
-                    self.learning_rate = adaptive_kl_lr(self.learning_rate, kl.item(), cfg.desired_kl)
-                    for group in self.optimizer.param_groups:
-                        group["lr"] = self.learning_rate
-                out = self.loss(mb)
-                loss_value = out.get("loss_critic", torch.zeros((), device=self.device))
-                loss = out["loss_objective"] + loss_value + out["loss_entropy"]
-                self.optimizer.zero_grad(set_to_none=True)
-                loss.backward()
-                nn.utils.clip_grad_norm_(self.params, cfg.max_grad_norm)
-                self.optimizer.step()
+                    kl_before_update = step_stats[_STEP_STATS.index("kl")].clone()
+        if sync_free and self._sync_free:
+            self.learning_rate = float(self._lr)
 
-                step_stats = {
-                    "loss_policy": out["loss_objective"],
-                    "loss_value": loss_value / cfg.value_loss_coef if cfg.value_loss_coef > 0 else loss_value,
-                    "loss_entropy": out["loss_entropy"],
-                    "entropy": out["entropy"],
-                    "kl": kl,
-                    "clip_fraction": out["clip_fraction"],
-                    "value_clip_fraction": out.get("value_clip_fraction", torch.zeros((), device=self.device)),
-                    "explained_variance": out.get("explained_variance", torch.zeros(1, device=self.device)).mean(),
-                }
-                for k, v in step_stats.items():
-                    sums[k] = sums.get(k, 0.0) + v.detach()
-                steps += 1
-
-        stats = {k: float(v / steps) for k, v in sums.items()}
+        steps = cfg.num_learning_epochs * num_mini_batches
+        stats = dict(zip(_STEP_STATS, (sums / steps).tolist()))
         stats.update(
-            kl_before_update=kl_before_update,
+            kl_before_update=float(kl_before_update),
             lr=self.learning_rate,
             value_mean=float(raw_values.mean()),
             return_mean=float(raw_returns.mean()),
             action_std=float(self._actor_net.log_std.detach().exp().mean()),
         )
         return stats
+
+    def _eager_step(self, mb: TensorDictBase) -> torch.Tensor:
+        """One minibatch step with the learning rate a float: the adaptive rule reads the KL on the host."""
+        kl = self._kl(mb)
+        if self.cfg.schedule == "adaptive":
+            # rsl_rl: the step about to be taken is sized by how far the policy already moved
+            self.learning_rate = adaptive_kl_lr(self.learning_rate, kl.item(), self.cfg.desired_kl)
+            for group in self.optimizer.param_groups:
+                group["lr"] = self.learning_rate
+        return self._optimize(mb, kl)
+
+    def _sync_free_step(self) -> torch.Tensor:
+        """The same step on ``self._batch[self._idx]`` with the rate in ``self._lr``: nothing read on the host."""
+        mb = self._batch[self._idx]
+        kl = self._kl(mb)
+        if self.cfg.schedule == "adaptive":
+            adaptive_kl_lr_(self._lr, kl, self.cfg.desired_kl)
+        return self._optimize(mb, kl)
+
+    def _optimize(self, mb: TensorDictBase, kl: torch.Tensor) -> torch.Tensor:
+        """Loss, backward, clipping and Adam on ``mb`` [B]; returns the step's statistics [len(_STEP_STATS)]."""
+        cfg = self.cfg
+        out = self.loss(mb)
+        loss_value = out.get("loss_critic", torch.zeros((), device=self.device))
+        loss = out["loss_objective"] + loss_value + out["loss_entropy"]
+        self.optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        nn.utils.clip_grad_norm_(self.params, cfg.max_grad_norm)
+        self.optimizer.step()
+        step_stats = {
+            "loss_policy": out["loss_objective"],
+            "loss_value": loss_value / cfg.value_loss_coef if cfg.value_loss_coef > 0 else loss_value,
+            "loss_entropy": out["loss_entropy"],
+            "entropy": out["entropy"],
+            "kl": kl,
+            "clip_fraction": out["clip_fraction"],
+            "value_clip_fraction": out.get("value_clip_fraction", torch.zeros((), device=self.device)),
+            "explained_variance": out.get("explained_variance", torch.zeros(1, device=self.device)).mean(),
+        }
+        return torch.stack([step_stats[k].detach() for k in _STEP_STATS])
+
+    # ------------------------------------------------------------- sync-free path
+    def _prepare_sync_free(self, flat: TensorDictBase, num_mini_batches: int) -> bool:
+        """Copy ``flat`` [n] into the static buffers (new ones, and no graph, when n changed); False when n
+        does not split into equal minibatches (a graph has one minibatch size)."""
+        n = flat.numel()
+        if n % num_mini_batches:
+            if not self._warned_uneven:
+                log.warning("PPO: %d samples do not split into %d equal minibatches; this update and any other "
+                            "such one take the default (uncaptured) path", n, num_mini_batches)
+                self._warned_uneven = True
+            return False
+        if self._batch is not None and self._batch.batch_size == flat.batch_size:
+            self._batch.update_(flat)  # in place: the graph reads these very tensors
+        else:
+            self._batch = flat.clone()
+            self._idx = torch.empty(n // num_mini_batches, dtype=torch.long, device=self.device)
+            self._drop_graph()
+        self._lr.fill_(self.learning_rate)
+        return True
+
+    def _drop_graph(self) -> None:
+        self._graph = None
+        self._warmup_left = _WARMUP_STEPS
+
+    def _replay_or_capture(self) -> torch.Tensor:
+        """One sync-free step on the GPU: a replay of the captured graph, or, before there is one, a warm-up
+        step or the capture (each a real step). A failure switches the run to the default path."""
+        if self._graph is not None:
+            graph, step_stats = self._graph
+            graph.replay()
+            return step_stats
+        lr_before = self._lr.clone()  # a failed warm-up step may have moved it already
+        try:
+            if self._warmup_left > 0:
+                self._warmup_left -= 1
+                side = torch.cuda.Stream(self.device)
+                side.wait_stream(torch.cuda.current_stream(self.device))
+                try:
+                    with torch.cuda.stream(side):
+                        return self._sync_free_step()
+                finally:
+                    torch.cuda.current_stream(self.device).wait_stream(side)
+            graph = torch.cuda.CUDAGraph()
+            self.optimizer.zero_grad(set_to_none=True)  # backward allocates the gradients in the graph's pool
+            with torch.cuda.graph(graph):
+                step_stats = self._sync_free_step()
+        except Exception as e:  # whatever the cause, the default path still trains
+            log.warning("PPO: CUDA graph capture failed (%s: %s); the update runs uncaptured on the default "
+                        "path for the rest of the run", type(e).__name__, e)
+            self._lr.copy_(lr_before)
+            self.learning_rate = float(self._lr)
+            self._sync_free = self._capture = False
+            self._drop_graph()
+            self._configure_optimizer()
+            return self._eager_step(self._batch[self._idx])
+        self._graph = graph, step_stats
+        graph.replay()  # capturing recorded the step without running it
+        return step_stats
+
+    def _configure_optimizer(self) -> None:
+        """Give Adam this path's learning rate (float or device tensor) and step-count placement (host, or the
+        device when capturable), whatever the optimiser state it was loaded from."""
+        for group in self.optimizer.param_groups:
+            group["lr"] = self._lr if self._sync_free else self.learning_rate
+            group["capturable"] = self._capture
+        for state in self.optimizer.state.values():
+            if "step" in state:
+                state["step"] = state["step"].to(self.device if self._capture else "cpu")
 
     @torch.no_grad()
     def _kl(self, mb: TensorDictBase) -> torch.Tensor:
@@ -232,7 +391,7 @@ class PPO:
             "critic": self.critic.state_dict(),
             "obs_normalizer": self.obs_normalizer.state_dict(),
             "value_normalizer": self.value_normalizer.state_dict(),
-            "optimizer": self.optimizer.state_dict(),
+            "optimizer": self._portable_optimizer_state(),
             "learning_rate": self.learning_rate,
             "generator": self.generator.get_state(),
         }
@@ -242,8 +401,17 @@ class PPO:
         self.critic.load_state_dict(sd["critic"])
         self.obs_normalizer.load_state_dict(sd["obs_normalizer"])
         self.value_normalizer.load_state_dict(sd["value_normalizer"])
-        self.optimizer.load_state_dict(sd["optimizer"])
+        self.optimizer.load_state_dict(sd["optimizer"])  # new state tensors: a captured graph reads the old ones
         self.learning_rate = float(sd["learning_rate"])
-        for group in self.optimizer.param_groups:
-            group["lr"] = self.learning_rate
+        self._lr.fill_(self.learning_rate)
+        self._configure_optimizer()
+        self._drop_graph()
         self.generator.set_state(sd["generator"].cpu())
+
+    def _portable_optimizer_state(self) -> dict:
+        """Adam's state as the default path's (non-capturable, float learning rate) Adam saves it, so a
+        checkpoint loads on either path and in code from before the sync-free one."""
+        sd = self.optimizer.state_dict()  # (its state dicts are the live ones: copy, do not edit)
+        return {"state": {k: {**v, "step": v["step"].cpu()} if "step" in v else dict(v)
+                          for k, v in sd["state"].items()},
+                "param_groups": [{**g, "lr": self.learning_rate, "capturable": False} for g in sd["param_groups"]]}
