@@ -16,6 +16,12 @@ world count:
 - ``host_step_ms``: the same loop with 8-wide networks and 16-sample minibatches on the CPU, i.e. the
   Python / TorchRL / tensordict cost of a step with no compute: what a GPU step cannot go below while
   the loop synchronises every step.
+- ``graph_step_ms`` (and ``graph_update_s``, ``graph_returns_s``): the same with ``cuda_graph=True``: on a
+  GPU the step replayed from a captured CUDA graph (captured in the warm-up update); on the CPU the same
+  sync-free step uncaptured.
+- ``graph_max_param_diff`` (GPU only): the largest parameter difference between the default and the graph
+  path after one update from identical states and batch, a correctness check beside the timing (the
+  capturable Adam rounds a little differently).
 - with ``--profile``: torch.profiler's top operators of one update by device time, into ``<out>/profile_<N>.txt``.
 """
 from __future__ import annotations
@@ -74,6 +80,16 @@ def time_update(cfg: PPOConfig, n: int, device: torch.device, obs_dim: int = OBS
     return best_u, best_r, cfg.num_learning_epochs * cfg.mini_batches(n * cfg.num_steps_per_env)
 
 
+def graph_max_param_diff(n: int, device: torch.device) -> float:
+    """Max |default - graph| over the parameters after one update of each from the same state and batch."""
+    default, graph = PPO(OBS, ACT, PPOConfig(), device), PPO(OBS, ACT, PPOConfig(cuda_graph=True), device)
+    batch = rollout(default, n, OBS, device)
+    graph.load_state_dict(default.state_dict())  # after the rollout, which moved default's obs normaliser
+    default.update(batch)
+    graph.update(batch)
+    return max(float((a - b).abs().max()) for a, b in zip(default.params, graph.params))
+
+
 def profile_update(cfg: PPOConfig, n: int, device: torch.device, path: Path) -> None:
     from torch.profiler import ProfilerActivity, profile
 
@@ -109,13 +125,19 @@ def main() -> None:
     rows = []
     for n in [int(w) for w in args.worlds.split(",")]:
         row = {"worlds": n, "device": str(device), "host_step_ms": host_step_ms}
-        for name, cfg in (("", PPOConfig()), ("fixed_schedule_", PPOConfig(schedule="fixed"))):
+        for name, cfg in (("", PPOConfig()), ("fixed_schedule_", PPOConfig(schedule="fixed")),
+                          ("graph_", PPOConfig(cuda_graph=True))):
             u, r, steps = time_update(cfg, n, device)
             row.update({f"{name}update_s": u, f"{name}returns_s": r, f"{name}step_ms": 1000 * (u - r) / steps,
                         "minibatch_steps": steps, "minibatch_size": n * T // (steps // cfg.num_learning_epochs)})
         row["samples_per_s_update_only"] = n * T / row["update_s"]
+        graph_check = ""
+        if device.type == "cuda":
+            row["graph_max_param_diff"] = graph_max_param_diff(n, device)
+            graph_check = f" (max parameter difference from the default path {row['graph_max_param_diff']:.1e})"
         print(f"{n:>6} worlds: update {row['update_s']:.3f} s (GAE {row['returns_s']:.3f}), "
-              f"{row['step_ms']:.2f} ms per minibatch step; fixed schedule {row['fixed_schedule_step_ms']:.2f} ms")
+              f"{row['step_ms']:.2f} ms per minibatch step; fixed schedule {row['fixed_schedule_step_ms']:.2f} ms; "
+              f"cuda_graph {row['graph_step_ms']:.2f} ms{graph_check}")
         if args.profile and out:
             profile_update(PPOConfig(), n, device, out / f"profile_{n}.txt")
         rows.append(row)
