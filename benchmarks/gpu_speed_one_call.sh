@@ -10,9 +10,10 @@ physics_rows "${PRIM_S:-90}" "${PRIM_WORLDS:-16384,32768,65536}"
 # the buffers at about twice the measured peaks (sync 15 contacts / 60 rows, docs/results/contact_peaks/)
 # against the defaults' 64 / 256, for issue 6's "buffers sized from measured peaks"
 physics_rows "${PRIM_SMALL_S:-60}" "${PRIM_SMALL_WORLDS:-65536}" prim_small --nconmax 32 --njmax 128
-# the environment and training: eager vs CUDA graph, and the CPU backend on this machine for the ratio
+# the environment and training: eager vs CUDA graphs (env step and PPO minibatch step), and the CPU backend
+# on this machine for the ratio
 timeout "${TRAIN_S:-240}" python3 benchmarks/train_throughput.py --scene .bench/train_sync_scene.pkl \
-  --processed .bench/processed_sync --worlds "${TRAIN_WORLDS:-4096,16384}" --cuda-graph --cpu-worlds 64 \
+  --processed .bench/processed_sync --worlds "${TRAIN_WORLDS:-4096,16384}" --cuda-graph --ppo-graph --cpu-worlds 64 \
   --out "${OUT:-/tmp/out}/train" 2>&1 | tail -20
 # where the PPO update's time goes (synthetic rollouts, no env; ~1 min): the update was 70 % of a training
 # iteration in session 9

@@ -14,7 +14,8 @@ timed after ``torch.cuda.synchronize()``.
 CUDA graphs (``env.cuda_graph=true``, demobot/envs/step_graph.py), and a check that both give the same
 rollout: from one saved state, the same residuals for ``--check-steps`` steps, the largest observation
 difference and whether the done flags agree, beside the same for two eager runs (mujoco_warp is not
-bitwise reproducible). ``--cpu-worlds 0`` skips the CPU backend.
+bitwise reproducible). ``--cpu-worlds 0`` skips the CPU backend. ``--ppo-graph``: the second row also replays the PPO
+minibatch step as a CUDA graph (``ppo.cuda_graph=true``, demobot/rl/ppo.py).
 """
 from __future__ import annotations
 
@@ -131,16 +132,21 @@ def main():
     ap.add_argument("--out", default=None)
     ap.add_argument("--cuda-graph", action="store_true", help="each world count eager and as CUDA graphs")
     ap.add_argument("--check-steps", type=int, default=10)
+    ap.add_argument("--ppo-graph", action="store_true",
+                    help="the second row of each world count also captures the PPO minibatch step (ppo.cuda_graph)")
     args = ap.parse_args()
     common = [f"scene_file={args.scene}"]
     gpu = "cuda" if torch.cuda.is_available() else "cpu"
     rows = []
-    modes = [False, True] if args.cuda_graph else [False]
+    # (env graph, PPO graph) per row: the eager row, then the graphed one
+    modes = [(False, False)] + ([(args.cuda_graph, args.ppo_graph)] if args.cuda_graph or args.ppo_graph else [])
     for n in [int(x) for x in args.worlds.split(",") if x]:
-        for graph in modes:
-            rows.append(measure(common + [f"sim={args.sim}", f"device={gpu}", f"env.cuda_graph={graph}"],
+        for graph, ppo_graph in modes:
+            rows.append(measure(common + [f"sim={args.sim}", f"device={gpu}", f"env.cuda_graph={graph}",
+                                          f"ppo.cuda_graph={ppo_graph}"],
                                 args.processed, n, args.steps, args.iterations, args.check_steps if graph else 0))
-            if graph:  # the ratio against the eager row measured just before, same process
+            rows[-1]["ppo_cuda_graph"] = ppo_graph
+            if graph or ppo_graph:  # the ratio against the eager row measured just before, same process
                 for k in ("env_steps_per_s", "train_steps_per_s"):
                     rows[-1][k.replace("_per_s", "_vs_eager")] = rows[-1][k] / rows[-2][k]
             print(json.dumps(rows[-1]), flush=True)
