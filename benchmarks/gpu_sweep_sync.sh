@@ -33,7 +33,7 @@ if [ "$PHASE" = 1 ]; then
   pack
   # issue 2's physics-only rows, alone on the GPU before the sweep starts (PRIM=1)
   if [ "${PRIM:-0}" = 1 ]; then
-    physics_rows "${PRIM_S:-120}" "${PRIM_WORLDS:-16384,65536,32768}"
+    [ "${PRIM_S:-120}" -gt 0 ] && physics_rows "${PRIM_S:-120}" "${PRIM_WORLDS:-16384,65536,32768}"  # PRIM_S=0: small rows only
     # the buffers at about twice the measured peaks (sync 15 contacts / 60 rows, docs/results/contact_peaks/)
     [ -n "${PRIM_SMALL_WORLDS:-}" ] && physics_rows "${PRIM_SMALL_S:-70}" "$PRIM_SMALL_WORLDS" prim_small --nconmax 32 --njmax 128
   fi
