@@ -141,10 +141,10 @@ def main() -> None:
         if args.profile and out:
             profile_update(PPOConfig(), n, device, out / f"profile_{n}.txt")
         rows.append(row)
-    result = {"device_name": torch.cuda.get_device_name(0) if device.type == "cuda" else "cpu",
-              "torch": torch.__version__, "rows": rows}
-    if out:
-        (out / "ppo_update_profile.json").write_text(json.dumps(result, indent=2))
+        result = {"device_name": torch.cuda.get_device_name(0) if device.type == "cuda" else "cpu",
+                  "torch": torch.__version__, "rows": rows}
+        if out:  # after every world count: a call cut short keeps its rows
+            (out / "ppo_update_profile.json").write_text(json.dumps(result, indent=2))
 
 
 if __name__ == "__main__":
