@@ -12,10 +12,10 @@ prepare_gpu_run "${OUT:-/tmp/out}"
 physics_rows "${PRIM_SMALL_S:-60}" "${PRIM_SMALL_WORLDS:-65536}" prim_small --nconmax 32 --njmax 128
 # where the PPO update's time goes (synthetic rollouts, no env; ~1 min): the update was 70 % of a training
 # iteration in session 9
-timeout "${PPO_S:-90}" python3 benchmarks/ppo_update_profile.py --worlds "${PPO_WORLDS:-4096,16384}" --profile \
+[ "${PPO_S:-90}" -gt 0 ] && timeout "${PPO_S:-90}" python3 benchmarks/ppo_update_profile.py --worlds "${PPO_WORLDS:-4096,16384}" --profile \
   --out "${OUT:-/tmp/out}/ppo" 2>&1 | grep -v USDT | tail -5
 # the environment and training: eager vs CUDA graphs (env step and PPO minibatch step), and the CPU backend
 # on this machine for the ratio
-timeout "${TRAIN_S:-240}" python3 benchmarks/train_throughput.py --scene .bench/train_sync_scene.pkl \
+[ "${TRAIN_S:-240}" -gt 0 ] && timeout "${TRAIN_S:-240}" python3 benchmarks/train_throughput.py --scene .bench/train_sync_scene.pkl \
   --processed .bench/processed_sync --worlds "${TRAIN_WORLDS:-4096,16384}" --cuda-graph --ppo-graph --cpu-worlds 64 \
   --out "${OUT:-/tmp/out}/train" 2>&1 | tail -20
