@@ -2,7 +2,7 @@
 # Issue 2's physics rows and issue 6's throughput rows in one short device call (for a session left with
 # device time for one call after staging). Runs ON the GPU machine from the project root, right after
 # `bash .whl/s2/install.sh`; carried in: .whl/s3, .bench (scenes, processed sync demo, Warp cache).
-# PRIM_S / TRAIN_S / PPO_S bound each part; results under $OUT/prim, $OUT/train and $OUT/ppo (json + md / txt).
+# PRIM_S / PRIM_SMALL_S / PPO_S / TRAIN_S bound each part (0 skips it); results under $OUT/prim, $OUT/train and $OUT/ppo (json + md / txt).
 set -uo pipefail
 source benchmarks/gpu_common.sh
 prepare_gpu_run "${OUT:-/tmp/out}"
