@@ -19,7 +19,7 @@ S=/tmp/sweep
 mkdir -p "$S" "${OUT:-/tmp/out}"
 pack() { tar czf "${OUT:-/tmp/out}/sweep_phase$PHASE.tgz" -C "$S" --exclude='*.pt' --exclude='policy' . ; }
 common=(+task=sync sim=$SIM device=$DEVICE scene_file=.bench/train_sync_scene.pkl train.processed=.bench/processed_sync
-        hydra.output_subdir=null eval.video=false eval.episodes="$EPISODES")
+        hydra.output_subdir=null eval.video=false eval.episodes="$EPISODES" ${EXTRA:-})  # EXTRA: more overrides, e.g. ppo.cuda_graph=true
 prior_only() {  # the prior's replay for one seed (it does not train)
   python3 -m demobot "${common[@]}" stage=eval ablation=prior_only seed=$1 hydra.run.dir="$S/sync/prior_only/seed$1" \
     > "$S/prior_only_seed$1.log" 2>&1
