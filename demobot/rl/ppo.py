@@ -235,8 +235,7 @@ class PPO:
         n = flat.numel()
         num_mini_batches = cfg.mini_batches(n)
         sync_free = self._sync_free and self._prepare_sync_free(flat, num_mini_batches)
-        for group in self.optimizer.param_groups:
-            group["lr"] = self._lr if sync_free else self.learning_rate
+        self._set_lr(self._lr if sync_free else self.learning_rate)
         # every epoch's permutation up front: one host-to-device copy (a synchronisation) instead of one per epoch
         perms = torch.stack([torch.randperm(n, generator=self.generator)
                              for _ in range(cfg.num_learning_epochs)]).to(self.device)
@@ -274,8 +273,7 @@ class PPO:
         if self.cfg.schedule == "adaptive":
             # rsl_rl: the step about to be taken is sized by how far the policy already moved
             self.learning_rate = adaptive_kl_lr(self.learning_rate, kl.item(), self.cfg.desired_kl)
-            for group in self.optimizer.param_groups:
-                group["lr"] = self.learning_rate
+            self._set_lr(self.learning_rate)
         return self._optimize(mb, kl)
 
     def _sync_free_step(self) -> torch.Tensor:
@@ -367,11 +365,16 @@ class PPO:
         graph.replay()  # capturing recorded the step without running it
         return step_stats
 
+    def _set_lr(self, lr) -> None:
+        """Every parameter group's rate: a float (eager path) or the device tensor (sync-free path)."""
+        for group in self.optimizer.param_groups:
+            group["lr"] = lr
+
     def _configure_optimizer(self) -> None:
         """Give Adam this path's learning rate (float or device tensor) and step-count placement (host, or the
         device when capturable), whatever the optimiser state it was loaded from."""
+        self._set_lr(self._lr if self._sync_free else self.learning_rate)
         for group in self.optimizer.param_groups:
-            group["lr"] = self._lr if self._sync_free else self.learning_rate
             group["capturable"] = self._capture
         for state in self.optimizer.state.values():
             if "step" in state:
