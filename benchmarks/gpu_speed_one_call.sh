@@ -14,8 +14,11 @@ physics_rows "${PRIM_SMALL_S:-60}" "${PRIM_SMALL_WORLDS:-65536}" prim_small --nc
 # iteration in session 9
 [ "${PPO_S:-90}" -gt 0 ] && timeout "${PPO_S:-90}" python3 benchmarks/ppo_update_profile.py --worlds "${PPO_WORLDS:-4096,16384}" --profile \
   --out "${OUT:-/tmp/out}/ppo" 2>&1 | grep -v USDT | tail -5
-# the environment and training: eager vs CUDA graphs (env step and PPO minibatch step), and the CPU backend
-# on this machine for the ratio
+# the environment and training: eager, the PPO minibatch step graphed (ENV_GRAPH=1: the env step too; it
+# segfaulted in session 11, benchmarks/gpu_env_graph_check.sh), then graphed + fused Adam + TF32; the CPU
+# backend on this machine for the ratio (CPU_WORLDS=0 skips it)
+env_graph=(); [ "${ENV_GRAPH:-0}" = 1 ] && env_graph=(--cuda-graph)
 [ "${TRAIN_S:-240}" -gt 0 ] && timeout "${TRAIN_S:-240}" python3 benchmarks/train_throughput.py --scene .bench/train_sync_scene.pkl \
-  --processed .bench/processed_sync --worlds "${TRAIN_WORLDS:-4096,16384}" --cuda-graph --ppo-graph --cpu-worlds 64 \
+  --processed .bench/processed_sync --worlds "${TRAIN_WORLDS:-4096,16384}" "${env_graph[@]}" --ppo-graph --fast \
+  --cpu-worlds "${CPU_WORLDS:-64}" \
   --out "${OUT:-/tmp/out}/train" 2>&1 | tail -20

@@ -5,7 +5,8 @@
 # 15-s synthetic demo), .whl/s3 (tqdm). Each phase fits one 10-minute command; phase 2 resumes phase 1.
 #   PHASE=1: install tqdm, eval of the prior replay (ablation=prior_only, beside the training), train for
 #            TRAIN_S seconds, eval
-#   PHASE=2: train for TRAIN_S more seconds (resuming phase 1), eval; each phase packs its results into $OUT
+#   PHASE=2, 3, ...: train for TRAIN_S more seconds (resuming the phase before), eval; each phase packs its
+#            results into $OUT. EXTRA: more overrides for training and eval (e.g. ppo.cuda_graph=true).
 set -uo pipefail
 source benchmarks/gpu_common.sh
 PHASE=${PHASE:-1}; N=${N:-4096}; TRAIN_S=${TRAIN_S:-300}; EPISODES=${EPISODES:-512}
@@ -14,7 +15,7 @@ mkdir -p "$R" "${OUT:-/tmp/out}"
 # results are packed after every step: a command cut off by its time limit still returns what it finished
 pack() { tar czf "${OUT:-/tmp/out}/runs_phase$PHASE.tgz" -C "$R" --exclude='*.pt' . ; }
 common=(+task=sync sim=$SIM device=$DEVICE scene_file=.bench/train_sync_scene.pkl train.processed=.bench/processed_sync
-        hydra.output_subdir=null)
+        hydra.output_subdir=null ${EXTRA:-})
 if [ "$PHASE" = 1 ]; then
   prepare_gpu_run "$R"
   # the prior's replay runs beside the training (another process on the same GPU), not before it
@@ -25,7 +26,7 @@ if [ "$PHASE" = 1 ]; then
     done > "$R/prior_only.log" 2>&1 ) &
 fi
 python3 -m demobot "${common[@]}" stage=train train.num_envs="$N" train.iterations=100000 train.time_limit_s="$TRAIN_S" \
-  train.checkpoint_every=10 train.keep_checkpoints=1 train.export=false train.resume="$([ "$PHASE" = 1 ] && echo null || echo "$R/train")" \
+  train.checkpoint_every=10 train.keep_checkpoints=1 train.export=false train.resume="$([ "$PHASE" = 1 ] && echo null || echo "$R/train$((PHASE - 1))")" \
   hydra.run.dir="$R/train$PHASE" 2>&1 | tail -5
 pack
 ck=$(ls "$R"/train$PHASE/checkpoints/*.pt | tail -1)
@@ -38,7 +39,5 @@ done
 python3 scripts/policy_checkpoint.py "$ck" "${OUT:-/tmp/out}/policy_phase${PHASE}_$(basename "$ck")"
 wait  # the prior's replay
 tail -3 "$R/prior_only.log" 2>/dev/null
-# phase 2 resumes train/ (phase 1's run folder, moved there) and writes train2/
-if [ "$PHASE" = 1 ]; then mv "$R/train1" "$R/train"; fi
 pack
 ls -la "$R"/*

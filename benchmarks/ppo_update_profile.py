@@ -22,6 +22,10 @@ world count:
 - ``graph_max_param_diff`` (GPU only): the largest parameter difference between the default and the graph
   path after one update from identical states and batch, a correctness check beside the timing (the
   capturable Adam rounds a little differently).
+- ``fast_step_ms`` (and ``fast_update_s``, ``fast_returns_s``, ``fast_max_param_diff``): the graph path with
+  Adam's fused kernel and TF32 matrix products (``fused_adam=True, matmul_precision="high"``), the levers on
+  what is left of a graphed step (session 11: fp32 GEMMs and the multi-tensor Adam); torch's matmul
+  precision is set back to "highest" after it.
 - with ``--profile``: torch.profiler's top operators of one update by device time, into ``<out>/profile_<N>.txt``.
 """
 from __future__ import annotations
@@ -80,13 +84,19 @@ def time_update(cfg: PPOConfig, n: int, device: torch.device, obs_dim: int = OBS
     return best_u, best_r, cfg.num_learning_epochs * cfg.mini_batches(n * cfg.num_steps_per_env)
 
 
-def graph_max_param_diff(n: int, device: torch.device) -> float:
+FAST = {"cuda_graph": True, "fused_adam": True, "matmul_precision": "high"}
+
+
+def graph_max_param_diff(n: int, device: torch.device, **graph_cfg) -> float:
     """Max |default - graph| over the parameters after one update of each from the same state and batch."""
-    default, graph = PPO(OBS, ACT, PPOConfig(), device), PPO(OBS, ACT, PPOConfig(cuda_graph=True), device)
+    graph_cfg = graph_cfg or {"cuda_graph": True}
+    default = PPO(OBS, ACT, PPOConfig(), device)
+    graph = PPO(OBS, ACT, PPOConfig(**graph_cfg), device)  # (sets the matmul precision for both updates)
     batch = rollout(default, n, OBS, device)
     graph.load_state_dict(default.state_dict())  # after the rollout, which moved default's obs normaliser
     default.update(batch)
     graph.update(batch)
+    torch.set_float32_matmul_precision("highest")
     return max(float((a - b).abs().max()) for a, b in zip(default.params, graph.params))
 
 
@@ -126,18 +136,21 @@ def main() -> None:
     for n in [int(w) for w in args.worlds.split(",")]:
         row = {"worlds": n, "device": str(device), "host_step_ms": host_step_ms}
         for name, cfg in (("", PPOConfig()), ("fixed_schedule_", PPOConfig(schedule="fixed")),
-                          ("graph_", PPOConfig(cuda_graph=True))):
+                          ("graph_", PPOConfig(cuda_graph=True)), ("fast_", PPOConfig(**FAST))):
             u, r, steps = time_update(cfg, n, device)
+            torch.set_float32_matmul_precision("highest")  # FAST set it for the process
             row.update({f"{name}update_s": u, f"{name}returns_s": r, f"{name}step_ms": 1000 * (u - r) / steps,
                         "minibatch_steps": steps, "minibatch_size": n * T // (steps // cfg.num_learning_epochs)})
         row["samples_per_s_update_only"] = n * T / row["update_s"]
         graph_check = ""
         if device.type == "cuda":
             row["graph_max_param_diff"] = graph_max_param_diff(n, device)
-            graph_check = f" (max parameter difference from the default path {row['graph_max_param_diff']:.1e})"
+            row["fast_max_param_diff"] = graph_max_param_diff(n, device, **FAST)
+            graph_check = (f" (max parameter difference from the default path {row['graph_max_param_diff']:.1e}; "
+                           f"fused Adam + TF32 {row['fast_max_param_diff']:.1e})")
         print(f"{n:>6} worlds: update {row['update_s']:.3f} s (GAE {row['returns_s']:.3f}), "
               f"{row['step_ms']:.2f} ms per minibatch step; fixed schedule {row['fixed_schedule_step_ms']:.2f} ms; "
-              f"cuda_graph {row['graph_step_ms']:.2f} ms{graph_check}")
+              f"cuda_graph {row['graph_step_ms']:.2f} ms, + fused Adam + TF32 {row['fast_step_ms']:.2f} ms{graph_check}")
         if args.profile and out:
             profile_update(PPOConfig(), n, device, out / f"profile_{n}.txt")
         rows.append(row)

@@ -15,7 +15,9 @@ CUDA graphs (``env.cuda_graph=true``, demobot/envs/step_graph.py), and a check t
 rollout: from one saved state, the same residuals for ``--check-steps`` steps, the largest observation
 difference and whether the done flags agree, beside the same for two eager runs (mujoco_warp is not
 bitwise reproducible). ``--cpu-worlds 0`` skips the CPU backend. ``--ppo-graph``: the second row also replays the PPO
-minibatch step as a CUDA graph (``ppo.cuda_graph=true``, demobot/rl/ppo.py).
+minibatch step as a CUDA graph (``ppo.cuda_graph=true``, demobot/rl/ppo.py). ``--fast``: one more row, the
+PPO graph with Adam's fused kernel and TF32 matrix products (``ppo.fused_adam=true ppo.matmul_precision=high``)
+and the env uncaptured.
 """
 from __future__ import annotations
 
@@ -134,21 +136,28 @@ def main():
     ap.add_argument("--check-steps", type=int, default=10)
     ap.add_argument("--ppo-graph", action="store_true",
                     help="the second row of each world count also captures the PPO minibatch step (ppo.cuda_graph)")
+    ap.add_argument("--fast", action="store_true",
+                    help="a last row per world count: PPO graph + fused Adam + TF32, env uncaptured")
     args = ap.parse_args()
     common = [f"scene_file={args.scene}"]
     gpu = "cuda" if torch.cuda.is_available() else "cpu"
     rows = []
     # (env graph, PPO graph) per row: the eager row, then the graphed one
     modes = [(False, False)] + ([(args.cuda_graph, args.ppo_graph)] if args.cuda_graph or args.ppo_graph else [])
+    modes += [(False, "fast")] if args.fast else []
+    fast = ["ppo.cuda_graph=true", "ppo.fused_adam=true", "ppo.matmul_precision=high"]
     for n in [int(x) for x in args.worlds.split(",") if x]:
         for graph, ppo_graph in modes:
-            rows.append(measure(common + [f"sim={args.sim}", f"device={gpu}", f"env.cuda_graph={graph}",
-                                          f"ppo.cuda_graph={ppo_graph}"],
+            ppo = fast if ppo_graph == "fast" else [f"ppo.cuda_graph={ppo_graph}"]
+            rows.append(measure(common + [f"sim={args.sim}", f"device={gpu}", f"env.cuda_graph={graph}", *ppo],
                                 args.processed, n, args.steps, args.iterations, args.check_steps if graph else 0))
+            torch.set_float32_matmul_precision("highest")  # the fast row set it for the process
             rows[-1]["ppo_cuda_graph"] = ppo_graph
-            if graph or ppo_graph:  # the ratio against the eager row measured just before, same process
+            if not (graph or ppo_graph):
+                eager = rows[-1]
+            else:  # the ratio against this world count's eager row, measured just before in the same process
                 for k in ("env_steps_per_s", "train_steps_per_s"):
-                    rows[-1][k.replace("_per_s", "_vs_eager")] = rows[-1][k] / rows[-2][k]
+                    rows[-1][k.replace("_per_s", "_vs_eager")] = rows[-1][k] / eager[k]
             print(json.dumps(rows[-1]), flush=True)
     cpu = None
     if args.cpu_worlds:

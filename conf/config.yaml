@@ -82,6 +82,8 @@ ppo:                  # report table 4 (demobot/rl/ppo.py: PPOConfig)
   value_normalization: true
   init_noise_std: 0.1
   cuda_graph: false    # GPU: replay the update's minibatch step from a captured CUDA graph (less host overhead)
+  fused_adam: false    # Adam's fused kernel (one launch for all parameters)
+  matmul_precision: null  # "high": TF32 matrix products (process-wide torch.set_float32_matmul_precision); null: torch's default
 
 scene_file: null      # a scene written by Scene.save (machines without the URDF assets); null = build it
 

@@ -31,7 +31,7 @@ class CapturedCall:
         self.max_graphs = int(max_graphs)  # each holds its own memory pool; a curriculum's old keys do not return
         self.enabled = bool(enabled) and self.device.type == "cuda"  # on a CPU device: the plain call
         self._eager = 0
-        self._graphs: dict = {}  # key -> (static inputs, graph, static outputs)
+        self._graphs: dict = {}  # key -> (static inputs, graph, static outputs, Warp's record of the capture)
         self.captures = 0
 
     def __call__(self, key: Hashable, *inputs: torch.Tensor) -> tuple:
@@ -45,7 +45,7 @@ class CapturedCall:
             while len(self._graphs) >= self.max_graphs:
                 self._graphs.pop(next(iter(self._graphs)))  # the oldest key
             entry = self._graphs[key] = self._capture(inputs)
-        statics, graph, outs = entry
+        statics, graph, outs, _ = entry
         for s, x in zip(statics, inputs):
             s.copy_(x)
         graph.replay()
@@ -68,7 +68,10 @@ class CapturedCall:
             try:
                 outs = self.fn(*statics)
             finally:
-                wp.capture_end(stream=wp_stream)
+                # kept with the torch graph: Warp's record holds the CUDA modules whose kernels the graph
+                # launches, and dropping it lets Warp unload a module that is rebuilt later (a new kernel
+                # in it), after which a replay would call into freed code
+                warp_graph = wp.capture_end(stream=wp_stream)
         torch.cuda.current_stream(self.device).wait_stream(stream)
         self.captures += 1
-        return statics, graph, tuple(outs)
+        return statics, graph, tuple(outs), warp_graph

@@ -79,6 +79,12 @@ class PPOConfig:
     # minibatch steps with no host synchronisation, captured in a CUDA graph on a GPU (uncaptured on the CPU,
     # where it is the same arithmetic as the default path); falls back to that path if capture fails
     cuda_graph: bool = False
+    # Adam's fused kernel: one launch for every parameter instead of a multi-tensor loop (15 % of a graphed
+    # update's GPU time at 16,384 worlds in session 11); rounds a little differently, so off by default
+    fused_adam: bool = False
+    # torch.set_float32_matmul_precision for the process ("high": TF32 matrix products on Ampere and later
+    # GPUs, 60 % of a graphed update's GPU time is fp32 GEMMs); None leaves torch's setting ("highest")
+    matmul_precision: str | None = None
 
     def mini_batches(self, samples: int) -> int:
         """How many minibatches an update splits ``samples`` into (``num_mini_batches``, fewer where a
@@ -167,8 +173,13 @@ class PPO:
         self._sync_free = cfg.cuda_graph
         self._capture = cfg.cuda_graph and self.device.type == "cuda"
         self._lr = torch.tensor(self.learning_rate, dtype=torch.float64, device=self.device)
+        if cfg.matmul_precision is not None:
+            if cfg.matmul_precision not in ("highest", "high", "medium"):  # torch would only warn
+                raise ValueError(f"ppo.matmul_precision: {cfg.matmul_precision!r} is not one of highest, high, "
+                                 "medium (or null for torch's setting)")
+            torch.set_float32_matmul_precision(cfg.matmul_precision)  # process-wide
         self.optimizer = torch.optim.Adam(self.params, lr=self._lr if self._sync_free else self.learning_rate,
-                                          capturable=self._capture)
+                                          capturable=self._capture, fused=bool(cfg.fused_adam) or None)
         self._batch: TensorDictBase | None = None  # static full-batch buffers the step gathers from ...
         self._idx: torch.Tensor | None = None  # ... by this static index
         self._graph: tuple[torch.cuda.CUDAGraph, torch.Tensor] | None = None  # (graph, its stats output)
@@ -376,6 +387,7 @@ class PPO:
         self._set_lr(self._lr if self._sync_free else self.learning_rate)
         for group in self.optimizer.param_groups:
             group["capturable"] = self._capture
+            group["fused"] = bool(self.cfg.fused_adam) or None  # a checkpoint's groups carry its run's choice
         for state in self.optimizer.state.values():
             if "step" in state:
                 state["step"] = state["step"].to(self.device if self._capture else "cpu")
@@ -417,4 +429,5 @@ class PPO:
         sd = self.optimizer.state_dict()  # (its state dicts are the live ones: copy, do not edit)
         return {"state": {k: {**v, "step": v["step"].cpu()} if "step" in v else dict(v)
                           for k, v in sd["state"].items()},
-                "param_groups": [{**g, "lr": self.learning_rate, "capturable": False} for g in sd["param_groups"]]}
+                "param_groups": [{**g, "lr": self.learning_rate, "capturable": False, "fused": None}
+                                 for g in sd["param_groups"]]}

@@ -36,7 +36,7 @@ class _Emulated(CapturedCall):
             for t, v in zip((st._slot, st._ring_done, *st._sums()), saved[1]):
                 t.copy_(v)
         self.captures += 1
-        return statics, _ReplayByCall(self.fn, statics, outs), outs
+        return statics, _ReplayByCall(self.fn, statics, outs), outs, None  # no Warp record to keep
 
 
 def test_warmup_then_one_capture_per_key_and_outputs_that_survive_the_next_call():
