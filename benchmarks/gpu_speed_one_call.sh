@@ -9,7 +9,7 @@ prepare_gpu_run "${OUT:-/tmp/out}"
 [ "${PRIM_S:-90}" -gt 0 ] && physics_rows "${PRIM_S:-90}" "${PRIM_WORLDS:-16384,32768,65536}"  # PRIM_S=0: small rows only
 # the buffers at about twice the measured peaks (sync 15 contacts / 60 rows, docs/results/contact_peaks/)
 # against the defaults' 64 / 256, for issue 6's "buffers sized from measured peaks"
-physics_rows "${PRIM_SMALL_S:-60}" "${PRIM_SMALL_WORLDS:-65536}" prim_small --nconmax 32 --njmax 128
+[ "${PRIM_SMALL_S:-60}" -gt 0 ] && physics_rows "${PRIM_SMALL_S:-60}" "${PRIM_SMALL_WORLDS:-65536}" prim_small --nconmax 32 --njmax 128
 # where the PPO update's time goes (synthetic rollouts, no env; ~1 min): the update was 70 % of a training
 # iteration in session 9
 [ "${PPO_S:-90}" -gt 0 ] && timeout "${PPO_S:-90}" python3 benchmarks/ppo_update_profile.py --worlds "${PPO_WORLDS:-4096,16384}" --profile \

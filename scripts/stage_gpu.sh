@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Everything a GPU session carries that git does not, rebuilt in a fresh checkout (about 12 minutes on the
+# 2-core CPU machine; each part is skipped when already there):
+#   .whl/s1, .whl/s1b, .whl/s2   the staged wheels (../shared/device/stage.sh, re-split by restage_gpu_wheels.sh)
+#   .whl/s3                      tqdm (the GPU machine has none)
+#   .bench/sync_scene.pkl, .bench/train_sync_scene.pkl   the sync scene, no URDF assets needed there
+#   .bench/processed_sync/       the default synthetic sync demo, processed (stage=demo, stage=process)
+#   .bench/warpcache.txz.part*   Warp's kernels for sm_90, compiled here (scripts/warp_cuda_cache.py)
+# Both folders are git-ignored through .git/info/exclude, so a device call copies them only when `carry`
+# names them (docs/gpu.md: which call carries what).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export MUJOCO_GL=${MUJOCO_GL:-egl}
+for d in /.whl/ /.bench/; do grep -qx "$d" .git/info/exclude 2>/dev/null || echo "$d" >> .git/info/exclude; done
+if [ ! -d .whl/s1b ]; then
+  bash ../shared/device/stage.sh && bash scripts/restage_gpu_wheels.sh
+fi
+if ! ls .whl/s3/tqdm-*.whl >/dev/null 2>&1; then
+  mkdir -p .whl/s3 && python3 -m pip download -q --no-deps --only-binary=:all: --python-version 3.12 \
+    --platform any tqdm -d .whl/s3
+fi
+mkdir -p .bench
+if [ ! -f .bench/train_sync_scene.pkl ]; then
+  python3 benchmarks/sim_throughput.py --export-scene .bench/sync_scene.pkl
+  cp .bench/sync_scene.pkl .bench/train_sync_scene.pkl  # the same scene (primitive colliders, no visuals)
+fi
+if [ ! -f .bench/processed_sync/processed.npz ]; then
+  tmp=$(mktemp -d)
+  (cd "$tmp" && python3 -m demobot +task=sync stage=demo hydra.run.dir="$tmp/run" \
+     && python3 -m demobot +task=sync stage=process hydra.run.dir="$tmp/run")
+  art=$(ls -d "$tmp"/outputs/processed/sync/*/ | head -1)
+  mkdir -p .bench/processed_sync && cp "$art"/processed.* "$art"/process_report.json .bench/processed_sync/
+  rm -rf "$tmp"
+fi
+if ! ls .bench/warpcache.txz.part* >/dev/null 2>&1; then
+  python3 scripts/warp_cuda_cache.py --scene .bench/train_sync_scene.pkl --processed .bench/processed_sync \
+    --out /tmp/warpcache_sm90
+  cp /tmp/warpcache_sm90.txz.part* .bench/
+fi
+du -sh .whl/* .bench
