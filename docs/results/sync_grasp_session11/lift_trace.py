@@ -2,7 +2,7 @@
 
     [SQUEEZE=rad] [CLOSE_S=s] [SCENE=scene.pkl] python docs/results/sync_grasp_session11/lift_trace.py <processed> [overrides]
 
-SQUEEZE adds that residual to every flexion joint of both hands from the lift segment on; CLOSE_S holds the
+BASE_MASS_SCALE scales the base's mass and inertia (a what-if). SQUEEZE adds that residual to every flexion joint of both hands from the lift segment on; CLOSE_S holds the
 arms at the lift's first frame for that long while the fingers blend from the pre-grasp's open pose to the
 demo's (then the segment plays from its start). Prints, every other control step of the lift: each object's
 largest keypoint displacement and its lowest keypoint's height change (mm), and each hand's summed normal
@@ -32,6 +32,11 @@ def make(processed: str, overrides: list[str], close_s: float = 0.0):
     flex = [i for i, n in enumerate(names) if "/" in n and n.split("/", 1)[1] in _FLEXION]
     if close_s > 0:
         dwell(env, close_s)
+    scale = float(os.environ.get("BASE_MASS_SCALE", "1"))  # a what-if only: is the grip too weak, or wrong?
+    if scale != 1.0:
+        b = [o.body for o in env.sim.info.objects if o.name == "base"][0]
+        env.sim.model.body_mass[b] *= scale
+        env.sim.model.body_inertia[b] *= scale
     return env, flex
 
 
