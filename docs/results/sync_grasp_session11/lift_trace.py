@@ -2,7 +2,7 @@
 
     [SQUEEZE=rad] [CLOSE_S=s] [SCENE=scene.pkl] python docs/results/sync_grasp_session11/lift_trace.py <processed> [overrides]
 
-BASE_MASS_SCALE scales the base's mass and inertia (a what-if). SQUEEZE adds that residual to every flexion joint of both hands from the lift segment on; CLOSE_S holds the
+HAND_GRIP_SCALE scales the hands' PD gain and torque limit (a what-if). BASE_MASS_SCALE scales the base's mass and inertia (a what-if). SQUEEZE adds that residual to every flexion joint of both hands from the lift segment on; CLOSE_S holds the
 arms at the lift's first frame for that long while the fingers blend from the pre-grasp's open pose to the
 demo's (then the segment plays from its start). Prints, every other control step of the lift: each object's
 largest keypoint displacement and its lowest keypoint's height change (mm), and each hand's summed normal
@@ -37,6 +37,12 @@ def make(processed: str, overrides: list[str], close_s: float = 0.0):
         b = [o.body for o in env.sim.info.objects if o.name == "base"][0]
         env.sim.model.body_mass[b] *= scale
         env.sim.model.body_inertia[b] *= scale
+    grip = float(os.environ.get("HAND_GRIP_SCALE", "1"))  # a what-if only: the hands' kp and torque limit
+    if grip != 1.0:
+        act = env.c.actuator
+        hand = torch.as_tensor([i for i, n in enumerate(names) if "/joint_" in n])
+        act.kp[hand] *= grip
+        act.effort[hand] *= grip
     return env, flex
 
 
