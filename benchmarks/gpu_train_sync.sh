@@ -7,6 +7,8 @@
 #            TRAIN_S seconds, eval
 #   PHASE=2, 3, ...: train for TRAIN_S more seconds (resuming the phase before), eval; each phase packs its
 #            results into $OUT. EXTRA: more overrides for training and eval (e.g. ppo.cuda_graph=true).
+# TASK=async (default sync) trains another task from .bench/train_<task>_scene.pkl and .bench/processed_<task>
+# (scripts/stage_gpu.sh builds both for TASKS="sync async").
 set -uo pipefail
 source benchmarks/gpu_common.sh
 PHASE=${PHASE:-1}; N=${N:-4096}; TRAIN_S=${TRAIN_S:-300}; EPISODES=${EPISODES:-512}
@@ -14,7 +16,8 @@ R=/tmp/runs
 mkdir -p "$R" "${OUT:-/tmp/out}"
 # results are packed after every step: a command cut off by its time limit still returns what it finished
 pack() { tar czf "${OUT:-/tmp/out}/runs_phase$PHASE.tgz" -C "$R" --exclude='*.pt' . ; }
-common=(+task=sync sim=$SIM device=$DEVICE scene_file=.bench/train_sync_scene.pkl train.processed=.bench/processed_sync
+TASK=${TASK:-sync}
+common=(+task=$TASK sim=$SIM device=$DEVICE scene_file=.bench/train_${TASK}_scene.pkl train.processed=.bench/processed_$TASK
         hydra.output_subdir=null ${EXTRA:-})
 if [ "$PHASE" = 1 ]; then
   prepare_gpu_run "$R"

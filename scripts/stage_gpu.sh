@@ -5,6 +5,7 @@
 #   .whl/s3                      tqdm (the GPU machine has none)
 #   .bench/sync_scene.pkl, .bench/train_sync_scene.pkl   the sync scene, no URDF assets needed there
 #   .bench/processed_sync/       the default synthetic sync demo, processed (stage=demo, stage=process)
+#   TASKS="sync async": the same scene and processed demo for each (benchmarks/gpu_train_sync.sh TASK=async)
 #   .bench/warpcache.txz.part*   Warp's kernels for sm_90, compiled here (scripts/warp_cuda_cache.py)
 # Both folders are git-ignored through .git/info/exclude, so a device call copies them only when `carry`
 # names them (docs/gpu.md: which call carries what).
@@ -20,18 +21,21 @@ if ! ls .whl/s3/tqdm-*.whl >/dev/null 2>&1; then
     --platform any tqdm -d .whl/s3
 fi
 mkdir -p .bench
-if [ ! -f .bench/train_sync_scene.pkl ]; then
-  python3 benchmarks/sim_throughput.py --export-scene .bench/sync_scene.pkl
-  cp .bench/sync_scene.pkl .bench/train_sync_scene.pkl  # the same scene (primitive colliders, no visuals)
-fi
-if [ ! -f .bench/processed_sync/processed.npz ]; then
-  tmp=$(mktemp -d)
-  (cd "$tmp" && python3 -m demobot +task=sync stage=demo hydra.run.dir="$tmp/run" \
-     && python3 -m demobot +task=sync stage=process hydra.run.dir="$tmp/run")
-  art=$(ls -d "$tmp"/outputs/processed/sync/*/ | head -1)
-  mkdir -p .bench/processed_sync && cp "$art"/processed.* "$art"/process_report.json .bench/processed_sync/
-  rm -rf "$tmp"
-fi
+for task in ${TASKS:-sync}; do
+  if [ ! -f ".bench/train_${task}_scene.pkl" ]; then
+    python3 benchmarks/sim_throughput.py --task "$task" --export-scene ".bench/train_${task}_scene.pkl"
+  fi
+  if [ ! -f ".bench/processed_${task}/processed.npz" ]; then
+    tmp=$(mktemp -d)
+    (cd "$tmp" && python3 -m demobot +task="$task" stage=demo hydra.run.dir="$tmp/run" \
+       && python3 -m demobot +task="$task" stage=process hydra.run.dir="$tmp/run")
+    art=$(ls -d "$tmp"/outputs/processed/"$task"/*/ | head -1)
+    mkdir -p ".bench/processed_${task}" && cp "$art"/processed.* "$art"/process_report.json ".bench/processed_${task}/"
+    rm -rf "$tmp"
+  fi
+done
+# the physics rows' scene (benchmarks/gpu_common.sh: physics_rows) is the sync one
+[ -f .bench/sync_scene.pkl ] || cp .bench/train_sync_scene.pkl .bench/sync_scene.pkl
 if ! ls .bench/warpcache.txz.part* >/dev/null 2>&1; then
   python3 scripts/warp_cuda_cache.py --scene .bench/train_sync_scene.pkl --processed .bench/processed_sync \
     --out /tmp/warpcache_sm90
