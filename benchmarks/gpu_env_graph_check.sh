@@ -8,16 +8,17 @@
 # Results: $OUT/env_graph/{head,836f064}.txt (faulthandler's traceback on a crash) and the rows' json.
 set -uo pipefail
 source benchmarks/gpu_common.sh
-prepare_gpu_run "${OUT:-/tmp/out}/env_graph"
+E=${OUT:-/tmp/out}/env_graph
+prepare_gpu_run "$E"
 W=${WORLDS:-4096}; S=${CHECK_S:-90}
 run() {  # run NAME DIR: train_throughput --cuda-graph in DIR's code
   (cd "$2" && PYTHONPATH=/tmp/site:$PWD timeout "$S" python3 -X faulthandler benchmarks/train_throughput.py \
      --scene "$OLDPWD/.bench/train_sync_scene.pkl" --processed "$OLDPWD/.bench/processed_sync" --worlds "$W" \
-     --cuda-graph --cpu-worlds 0 --out "${OUT:-/tmp/out}/env_graph/$1") > "${OUT:-/tmp/out}/env_graph/$1.log" 2>&1
+     --cuda-graph --cpu-worlds 0 --out "$E/$1") > "$E/$1.log" 2>&1
   local rc=$?
-  grep -v "iterations limit\|To disable\|it/s\|Extension modules" "${OUT:-/tmp/out}/env_graph/$1.log" \
-    | tr '\r' '\n' | grep -v '^$' | tail -40 > "${OUT:-/tmp/out}/env_graph/$1.txt"
-  echo "$1: exit $rc"; grep '^{"worlds"' "${OUT:-/tmp/out}/env_graph/$1.log" | cut -c1-400
+  grep -v "iterations limit\|To disable\|it/s\|Extension modules" "$E/$1.log" \
+    | tr '\r' '\n' | grep -v '^$' | tail -40 > "$E/$1.txt"
+  echo "$1: exit $rc"; grep '^{"worlds"' "$E/$1.log" | cut -c1-400
   return $rc
 }
 run head . && exit 0

@@ -172,6 +172,7 @@ class PPO:
         # Adam must keep its step counts on the device too (capturable, which torch refuses on the CPU)
         self._sync_free = cfg.cuda_graph
         self._capture = cfg.cuda_graph and self.device.type == "cuda"
+        self._fused = bool(cfg.fused_adam) or None  # None: torch's own choice, as a plain Adam() makes
         self._lr = torch.tensor(self.learning_rate, dtype=torch.float64, device=self.device)
         if cfg.matmul_precision is not None:
             if cfg.matmul_precision not in ("highest", "high", "medium"):  # torch would only warn
@@ -179,7 +180,7 @@ class PPO:
                                  "medium (or null for torch's setting)")
             torch.set_float32_matmul_precision(cfg.matmul_precision)  # process-wide
         self.optimizer = torch.optim.Adam(self.params, lr=self._lr if self._sync_free else self.learning_rate,
-                                          capturable=self._capture, fused=bool(cfg.fused_adam) or None)
+                                          capturable=self._capture, fused=self._fused)
         self._batch: TensorDictBase | None = None  # static full-batch buffers the step gathers from ...
         self._idx: torch.Tensor | None = None  # ... by this static index
         self._graph: tuple[torch.cuda.CUDAGraph, torch.Tensor] | None = None  # (graph, its stats output)
@@ -387,7 +388,7 @@ class PPO:
         self._set_lr(self._lr if self._sync_free else self.learning_rate)
         for group in self.optimizer.param_groups:
             group["capturable"] = self._capture
-            group["fused"] = bool(self.cfg.fused_adam) or None  # a checkpoint's groups carry its run's choice
+            group["fused"] = self._fused  # a checkpoint's groups carry its run's choice
         for state in self.optimizer.state.values():
             if "step" in state:
                 state["step"] = state["step"].to(self.device if self._capture else "cpu")
