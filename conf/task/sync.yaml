@@ -9,11 +9,15 @@ robots:
   - {name: left, arm: panda, hand: allegro_left, base_pos: [-0.55, 0.45, 0.0], base_yaw: 0.0}
   - {name: right, arm: panda, hand: allegro_right, base_pos: [-0.55, -0.45, 0.0], base_yaw: 0.0}
 objects:
-  # the base has a tab (a bar along +y) that the left hand holds from above, so the hole stays free for the
-  # in-air insertion: a side grasp of the 5-cm block put Allegro's palm and the Panda wrist into the table
+  # the base has a handle the left hand holds from above, so the hole stays free for the in-air insertion:
+  # a low bar along +y (the tab) and, at its end, a 3x3x7 cm post. A side grasp of the 5-cm block put
+  # Allegro's palm and the Panda wrist into the table; a long 5x18x5 cm tab (sessions 4-11) could not be
+  # held at all: the thumb-to-fingers span ran along it, so nothing opposed across it, and 200 residuals
+  # lifted it 28 mm at most (docs/results/sync_grasp_session11/). Thumb and fingers pinch the post across
+  # its 3-cm side, as the right hand pinches the peg (docs/results/sync_grasp_session12/).
   - {name: base, shape: base_with_hole, hand: left, pos: [0.0, 0.06], yaw: 0.0,
      params: {size: [0.08, 0.08, 0.05], peg_radius: 0.012, clearance: 0.001, hole_depth: 0.04,
-              tab: [0.05, 0.18, 0.05]}}
+              tab: [0.03, 0.10, 0.015], post: [0.03, 0.03, 0.07]}}
   - {name: peg, shape: peg, hand: right, pos: [0.0, -0.15], yaw: 0.0, params: {radius: 0.012, length: 0.10}}
 segments:
   - {label: reach, stage: reach, objects: [base, peg]}
@@ -31,8 +35,9 @@ demo:
   lift_height: 0.10
   hand_start: {left: [-0.12, 0.28, 1.00], right: [-0.12, -0.28, 1.00]}
   grasps:
-    # pitched 30 deg down as async's base grasp: with level fingers the wrist sits at the palm's height
-    base: {fingers: [0.87, 0, -0.5], palm: [-0.5, 0, -0.87], point: [0.0, 0.16, 0.04]}
+    # the post from above like the peg, fingers level; the grasp point 1.5 cm below the post's top, since
+    # with level fingers the Panda wrist sits about 3 cm above it (higher, link 7 lands on the post's top)
+    base: {fingers: [1, 0, 0], palm: [0, 0, -1], point: [0.0, 0.125, 0.055]}
     peg: {fingers: [1, 0, 0], palm: [0, 0, -1], point: [0.0, 0.0, 0.07]}
   goals:
     align: {base: {pos: [0.02, 0.0, 1.00]}, peg: {relative_to: base, pos: [0.0, 0.0, 0.15]}}

@@ -95,14 +95,16 @@ def handle(name: str, radius: float = 0.012, length: float = 0.10, grip_size=(0.
 
 def base_with_hole(
     name: str, size=(0.08, 0.08, 0.05), peg_radius: float = 0.012, clearance: float = 0.001,
-    hole_depth: float = 0.04, sectors: int = 16, tab=None, **kw,
+    hole_depth: float = 0.04, sectors: int = 16, tab=None, post=None, **kw,
 ) -> ObjectAsset:
     """A block with a blind round hole of radius ``peg_radius + clearance`` in the top face.
 
     ``tab`` ([x, y, z] size, optional) adds a bar that sticks out of the block's +y face, centred in x, on
     the table: a grip a hand can hold from above while the hole stays free (sync's in-air insertion). The
     object frame stays at the hole (the block's centre); the keypoints become the corners of the whole
-    bounding box.
+    bounding box. ``post`` ([x, y, z] size, needs ``tab``) stands a narrow upright post on the table at the
+    tab's far end, flush with it: a handle as narrow as the peg both ways, so an Allegro hand's thumb and
+    fingers oppose across it in a top-down grasp (they cannot across a long bar, whatever its width).
 
     The visual hole wall is ``sectors`` convex prisms, each the part of the block's square footprint that
     lies in one angular sector and outside that sector's chord of the hole circle; a slab closes the
@@ -134,11 +136,17 @@ def base_with_hole(
     keypoints = _box_corners(size)
     if tab is not None:
         tx, ty, tz = _tab_size(name, tab, sx)
-        lo, hi = [-tx / 2, sy / 2, 0.0], [tx / 2, sy / 2 + ty, tz]
-        bar = trimesh.creation.box(bounds=[lo, hi])
-        pieces.append(bar)
-        colliders.append(_box_collider(lo, hi))
-        keypoints = _corners([-sx / 2, -sy / 2, 0.0], [sx / 2, sy / 2 + ty, max(sz, tz)])
+        # the post (if any) takes the tab's last py metres, so no volume is counted twice in the mass
+        px, py, pz = _post_size(name, post, tx, ty) if post is not None else (0.0, 0.0, 0.0)
+        parts = [([-tx / 2, sy / 2, 0.0], [tx / 2, sy / 2 + ty - py, tz])]
+        if post is not None:
+            parts.append(([-px / 2, sy / 2 + ty - py, 0.0], [px / 2, sy / 2 + ty, pz]))
+        for lo, hi in parts:
+            pieces.append(trimesh.creation.box(bounds=[lo, hi]))
+            colliders.append(_box_collider(lo, hi))
+        keypoints = _corners([-sx / 2, -sy / 2, 0.0], [sx / 2, sy / 2 + ty, max(sz, tz, pz)])
+    elif post is not None:
+        raise ConfigError(f"object '{name}': a post stands on the tab's end: set tab as well")
     return ObjectAsset(name, pieces, keypoints, False, params={"hole_radius": r, "hole_top": sz},
                        axis=np.array([[0, 0, floor], [0, 0, sz]], float), colliders=colliders, **kw)
 
@@ -152,6 +160,17 @@ def _tab_size(name: str, tab, block_x: float) -> tuple[float, float, float]:
     if tx > block_x:
         raise ConfigError(f"object '{name}': tab x size {tx} is wider than the block ({block_x})")
     return tx, ty, tz
+
+
+def _post_size(name: str, post, tab_x: float, tab_y: float) -> tuple[float, float, float]:
+    try:
+        px, py, pz = (float(v) for v in post)
+    except (TypeError, ValueError):
+        raise ConfigError(f"object '{name}': post must be its [x, y, z] size in metres, got {post!r}") from None
+    _positive(name, post_x=px, post_y=py, post_z=pz)
+    if py >= tab_y:
+        raise ConfigError(f"object '{name}': post y size {py} leaves nothing of the tab ({tab_y}) to join it to the block")
+    return px, py, pz
 
 
 def _hole_walls(half: np.ndarray, r: float, z0: float, z1: float) -> list[Primitive]:

@@ -103,6 +103,22 @@ def test_a_grasp_whose_thumb_axis_runs_along_the_held_part_is_flagged(caplog):
     assert "thumb and fingers will not oppose" in caplog.text
 
 
+def test_the_straddle_check_looks_at_what_the_fingers_close_on_not_the_bar_under_it():
+    """The sync base's post (3 cm across) on a 10-cm bar, held level from above: the thumb axis crosses
+    the post's 3 cm; the bar is near the grasp point but 4 cm below where the fingers close."""
+    import numpy as np
+
+    from demobot.demo.synthetic.motion import _check_straddle, _frame_from, _held_vertices, _pinched_vertices
+    from demobot.objects import make_object
+
+    post = make_object("base", "base_with_hole", tab=[0.03, 0.10, 0.015], post=[0.03, 0.03, 0.07])
+    point, level = np.array([0.0, 0.125, 0.055]), _frame_from([1, 0, 0], [0, 0, -1])
+    assert np.isclose(np.ptp(_held_vertices(post, point)[:, 1]), 0.10)  # bar and post
+    pinched = _pinched_vertices(post, point, level)
+    assert np.isclose(np.ptp(pinched[:, 1]), 0.03) and pinched[:, 2].min() == 0.0  # the post alone, to the table
+    assert _check_straddle("base", pinched, level, 0.03)
+
+
 def test_the_palm_clears_the_part_under_it_not_its_far_end():
     """A pitched grasp of a long bar along the fingers: the palm ends ``gap`` above the bar beneath it; the
     bar's far end behind the wrist, which the whole-part rule cleared, no longer lifts the hand (it lifted

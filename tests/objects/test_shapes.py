@@ -88,3 +88,23 @@ def test_base_tab_sticks_out_of_the_block_along_y_and_leaves_the_hole_free():
         make_object("base", "base_with_hole", tab=[0.10, 0.1, 0.05])
     with pytest.raises(ConfigError, match=r"tab must be its \[x, y, z\] size"):
         make_object("base", "base_with_hole", tab=[0.05, 0.1])
+
+
+def test_base_post_stands_on_the_tab_end_and_is_counted_once_in_the_mass():
+    b = make_object("base", "base_with_hole", size=(0.08, 0.08, 0.05), hole_depth=0.04,
+                    tab=[0.03, 0.10, 0.015], post=[0.03, 0.03, 0.07])
+    assert np.allclose(b.visual.bounds, [[-0.04, -0.04, 0.0], [0.04, 0.14, 0.07]])
+    assert np.allclose(b.keypoints.max(0), [0.04, 0.14, 0.07])
+    plain = make_object("base", "base_with_hole", size=(0.08, 0.08, 0.05), hole_depth=0.04)
+    # the bar stops where the post starts: 3 x 7 x 1.5 cm of bar plus 3 x 3 x 7 cm of post
+    extra = sum(p.volume for p in b.pieces) - sum(p.volume for p in plain.pieces)
+    assert abs(extra - (0.03 * 0.07 * 0.015 + 0.03 * 0.03 * 0.07)) < 1e-9
+    bar, post = b.colliders[-2:]
+    assert _inside(post, np.array([[0.0, 0.125, 0.06]]))[0] and not _inside(bar, np.array([[0.0, 0.125, 0.06]]))[0]
+    assert _inside(bar, np.array([[0.0, 0.08, 0.01]]))[0] and not _inside(post, np.array([[0.0, 0.08, 0.01]]))[0]
+    with pytest.raises(ConfigError, match="set tab as well"):
+        make_object("base", "base_with_hole", post=[0.03, 0.03, 0.07])
+    with pytest.raises(ConfigError, match="leaves nothing of the tab"):
+        make_object("base", "base_with_hole", tab=[0.03, 0.03, 0.015], post=[0.03, 0.03, 0.07])
+    with pytest.raises(ConfigError, match=r"post must be its \[x, y, z\] size"):
+        make_object("base", "base_with_hole", tab=[0.03, 0.1, 0.015], post=[0.03, 0.03])

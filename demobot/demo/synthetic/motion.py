@@ -147,6 +147,16 @@ def _held_vertices(asset, point: np.ndarray, reach: float = 0.06) -> np.ndarray:
     return np.concatenate([p.vertices for p in near]) if near else asset.visual.vertices
 
 
+def _pinched_vertices(asset, point: np.ndarray, R_oh: np.ndarray, band: float = 0.01) -> np.ndarray:
+    """Vertices of the held pieces that reach the grasp point's level along the palm normal: what thumb and
+    fingers close on. The sync base's low bar under its post is held (it is near) but lies below them."""
+    n = R_oh[:, 2]
+    level = float(point @ n)
+    near = [p for p in _held_pieces(asset, point)
+            if (p.vertices @ n).min() - band <= level <= (p.vertices @ n).max() + band]
+    return np.concatenate([p.vertices for p in near]) if near else _held_vertices(asset, point)
+
+
 def _held_surface(asset, point: np.ndarray, reach: float = 0.06, spacing: float = 0.004) -> np.ndarray:
     """Points ~``spacing`` apart on the surface of the held pieces (:func:`_held_pieces`)."""
     pts = [trimesh.sample.sample_surface_even(p, max(64, int(p.area / spacing ** 2)), seed=0)[0]
@@ -201,7 +211,7 @@ def build_motion(task, assets: dict, script: DemoScript, layers: dict) -> dict:
         width = float(np.ptp(held[:, :2], axis=0).min())
         closure, centre = _grasp_geometry(layers[side], side, width)
         R_oh = _frame_from(g.get("fingers", [1, 0, 0]), g.get("palm", [0, 0, -1]))
-        _check_straddle(o.name, held, R_oh, width)
+        _check_straddle(o.name, _pinched_vertices(a, point, R_oh), R_oh, width)
         t_oh = point - R_oh @ centre
         # keep the palm out of the object: a gap beyond the held part under it, along the back of the hand
         lift = _palm_lift(_held_surface(a, point), t_oh + R_oh @ _PALM_CENTRE, R_oh, script.palm_gap)

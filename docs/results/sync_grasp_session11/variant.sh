@@ -11,6 +11,6 @@ cd "$ROOT"
 python -c "import json; d=json.load(open('$P/process_report.json')); print('grasp', d['grasp']['left/base'])"
 python -m demobot.diagnostics.prior_replay $P +task=sync "$@" 2>&1 | python -c "
 import json,sys; d=json.load(sys.stdin); print('off', max(d['palm_off_target_mm']['left']), 'pen', max(d['table_penetration_mm']['left']))"
-for sq in 0 0.15 0.25; do
-  echo "SQ=$sq: $(SQUEEZE=$sq python docs/results/sync_grasp_session11/lift_trace.py $P "$@" 2>&1 | grep 'seg=1' | tail -1 | sed 's/np.float64(\([0-9.]*\))/\1/g' | cut -c1-150)"
+for sq in ${SQS:-0 0.15 0.25}; do
+  echo "SQ=$sq: $(SQUEEZE=$sq python docs/results/sync_grasp_session11/lift_trace.py $P "$@" 2>&1 | grep 'seg=[1-9]' | tail -1 | sed 's/np.float64(\([0-9.]*\))/\1/g' | cut -c1-150)"
 done
