@@ -12,11 +12,10 @@ def tab_demo(builtin, tmp_path_factory):
     With the current base (a post on a low bar, held with level fingers) MediaPipe keeps the left hand in
     frame 0 only, then follows something 100-250 px away (median 148 px, session 12): this test is about
     the estimator, so it runs on the scene it was measured on; the pipeline's default is `synthetic`."""
-    from tests.conftest import task_config
-
     from demobot.demo.format import open_demo
     from demobot.demo.synthetic.generate import generate_demo
     from demobot.tasks.registry import TASK
+    from tests.conftest import task_config
 
     cfg = task_config("sync")
     cfg["objects"][0]["params"].pop("post")
