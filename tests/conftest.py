@@ -47,12 +47,16 @@ def single_scene(builtin):
 @pytest.fixture(scope="session")
 def sync_demo(sync_task, tmp_path_factory):
     """A short synthetic sync demo (about 75 frames at the task's 640x480 camera), rendered once per session."""
+    return short_demo(sync_task, tmp_path_factory.mktemp("d") / "sync")
+
+
+def short_demo(task, root):
+    """``task``'s synthetic demo with every phase shortened (about 75 frames for sync), rendered to ``root``."""
     from demobot.demo.format import open_demo
     from demobot.demo.synthetic.generate import generate_demo
 
     fast = {"durations": {"start": 0.2, "reach": 0.4, "grasp_and_lift": 0.6, "goal": 0.4, "hold": 0.1}}
-    cfg = {**sync_task.demo, **fast}
-    return open_demo(generate_demo(sync_task, tmp_path_factory.mktemp("d") / "sync", cfg, progress=False))
+    return open_demo(generate_demo(task, root, {**task.demo, **fast}, progress=False))
 
 
 def compose_config(*overrides):

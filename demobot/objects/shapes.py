@@ -137,7 +137,7 @@ def base_with_hole(
     if tab is not None:
         tx, ty, tz = _tab_size(name, tab, sx)
         # the post (if any) takes the tab's last py metres, so no volume is counted twice in the mass
-        px, py, pz = _post_size(name, post, tx, ty) if post is not None else (0.0, 0.0, 0.0)
+        px, py, pz = _post_size(name, post, ty) if post is not None else (0.0, 0.0, 0.0)
         parts = [([-tx / 2, sy / 2, 0.0], [tx / 2, sy / 2 + ty - py, tz])]
         if post is not None:
             parts.append(([-px / 2, sy / 2 + ty - py, 0.0], [px / 2, sy / 2 + ty, pz]))
@@ -151,23 +151,25 @@ def base_with_hole(
                        axis=np.array([[0, 0, floor], [0, 0, sz]], float), colliders=colliders, **kw)
 
 
-def _tab_size(name: str, tab, block_x: float) -> tuple[float, float, float]:
+def _xyz_size(name: str, field: str, value) -> tuple[float, float, float]:
+    """A part's [x, y, z] size in metres from the config, each positive."""
     try:
-        tx, ty, tz = (float(v) for v in tab)
+        x, y, z = (float(v) for v in value)
     except (TypeError, ValueError):
-        raise ConfigError(f"object '{name}': tab must be its [x, y, z] size in metres, got {tab!r}") from None
-    _positive(name, tab_x=tx, tab_y=ty, tab_z=tz)
+        raise ConfigError(f"object '{name}': {field} must be its [x, y, z] size in metres, got {value!r}") from None
+    _positive(name, **{f"{field}_x": x, f"{field}_y": y, f"{field}_z": z})
+    return x, y, z
+
+
+def _tab_size(name: str, tab, block_x: float) -> tuple[float, float, float]:
+    tx, ty, tz = _xyz_size(name, "tab", tab)
     if tx > block_x:
         raise ConfigError(f"object '{name}': tab x size {tx} is wider than the block ({block_x})")
     return tx, ty, tz
 
 
-def _post_size(name: str, post, tab_x: float, tab_y: float) -> tuple[float, float, float]:
-    try:
-        px, py, pz = (float(v) for v in post)
-    except (TypeError, ValueError):
-        raise ConfigError(f"object '{name}': post must be its [x, y, z] size in metres, got {post!r}") from None
-    _positive(name, post_x=px, post_y=py, post_z=pz)
+def _post_size(name: str, post, tab_y: float) -> tuple[float, float, float]:
+    px, py, pz = _xyz_size(name, "post", post)
     if py >= tab_y:
         raise ConfigError(f"object '{name}': post y size {py} leaves nothing of the tab ({tab_y}) to join it to the block")
     return px, py, pz

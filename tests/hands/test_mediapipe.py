@@ -12,18 +12,14 @@ def tab_demo(builtin, tmp_path_factory):
     With the current base (a post on a low bar, held with level fingers) MediaPipe keeps the left hand in
     frame 0 only, then follows something 100-250 px away (median 148 px, session 12): this test is about
     the estimator, so it runs on the scene it was measured on; the pipeline's default is `synthetic`."""
-    from demobot.demo.format import open_demo
-    from demobot.demo.synthetic.generate import generate_demo
     from demobot.tasks.registry import TASK
-    from tests.conftest import task_config
+    from tests.conftest import short_demo, task_config
 
     cfg = task_config("sync")
     cfg["objects"][0]["params"].pop("post")
     cfg["objects"][0]["params"]["tab"] = [0.05, 0.18, 0.05]
     cfg["demo"]["grasps"]["base"] = {"fingers": [0.87, 0, -0.5], "palm": [-0.5, 0, -0.87], "point": [0.0, 0.16, 0.04]}
-    task = TASK.build(cfg)
-    fast = {"durations": {"start": 0.2, "reach": 0.4, "grasp_and_lift": 0.6, "goal": 0.4, "hold": 0.1}}
-    return open_demo(generate_demo(task, tmp_path_factory.mktemp("d") / "sync", {**task.demo, **fast}, progress=False))
+    return short_demo(TASK.build(cfg), tmp_path_factory.mktemp("d") / "sync")
 
 
 def test_mediapipe_finds_both_hands_with_the_right_handedness_and_lifts_them(tab_demo):

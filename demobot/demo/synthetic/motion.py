@@ -152,9 +152,10 @@ def _pinched_vertices(asset, point: np.ndarray, R_oh: np.ndarray, band: float = 
     fingers close on. The sync base's low bar under its post is held (it is near) but lies below them."""
     n = R_oh[:, 2]
     level = float(point @ n)
-    near = [p for p in _held_pieces(asset, point)
-            if (p.vertices @ n).min() - band <= level <= (p.vertices @ n).max() + band]
-    return np.concatenate([p.vertices for p in near]) if near else _held_vertices(asset, point)
+    held = _held_pieces(asset, point)
+    near = [p for p, d in ((p, p.vertices @ n) for p in held) if d.min() - band <= level <= d.max() + band]
+    chosen = near or held  # (as _held_vertices where nothing reaches the grasp's level)
+    return np.concatenate([p.vertices for p in chosen]) if chosen else asset.visual.vertices
 
 
 def _held_surface(asset, point: np.ndarray, reach: float = 0.06, spacing: float = 0.004) -> np.ndarray:

@@ -71,7 +71,8 @@ def run(processed: str, overrides: list[str], p: dict) -> dict:
     return {"base_lift_mm": round(1e3 * best, 1), "lift_met": reached}
 
 
-def main() -> None:
+def main(run=run, rank=lambda r: -r["base_lift_mm"]) -> None:
+    """The search: ``run`` scores one sample, ``rank`` orders the best five (session 12's hold search passes its own)."""
     processed, n, seed, out = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
     overrides = sys.argv[5:]
     rng = np.random.default_rng(seed)
@@ -83,7 +84,7 @@ def main() -> None:
         print(i, r, flush=True)
         Path(out + ".tmp").write_text(json.dumps(results, indent=1))
         os.replace(out + ".tmp", out)  # a search cut short keeps its samples
-    best = sorted(results, key=lambda r: -r["base_lift_mm"])[:5]
+    best = sorted(results, key=rank)[:5]
     print("best:", json.dumps(best, indent=1))
 
 

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import torch
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "sync_grasp_session11"))
-from lift_trace import dwell, make  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from play import dwell, make, play  # noqa: E402
 
 FINGERS = {"index": (1, 2, 3), "middle": (5, 6, 7), "ring": (9, 10, 11), "thumb": (13, 14, 15)}
 
@@ -31,20 +31,9 @@ def run(processed, overrides, left, right: float, close_s: float) -> dict:
     for f, joints in FINGERS.items():
         for j in joints:
             a[:, names.index(f"left/joint_{j}.0")] = left[f] if isinstance(left, dict) else left
-    td = env.reset()
-    z0 = float(env.reader.read().kp["base"][0, :, 2].min())
-    best, last, air = 0.0, 0, 0.0
-    for _ in range(900):
-        td["action"] = a if int(env.seg[0]) >= 1 else torch.zeros_like(a)
-        nxt = env.step(td)["next"]
-        dz = float(env.reader.read().kp["base"][0, :, 2].min()) - z0
-        if abs(dz) < 1.0:  # (a simulation that blew up reads metres)
-            best, air = max(best, dz), air + env.dt * (dz >= 0.03)
-        last = max(last, int(env.seg[0]))
-        if bool(nxt["done"][0]):
-            break
-        td = nxt.clone()
-    return {"base_lift_mm": round(1e3 * best), "last_segment": last, "base_in_air_s": round(air, 2)}
+    r = play(env, lambda step: a)
+    return {"base_lift_mm": round(1e3 * r["lift"]), "last_segment": r["last_segment"],
+            "base_in_air_s": r["base_in_air_s"]}
 
 
 def main() -> None:

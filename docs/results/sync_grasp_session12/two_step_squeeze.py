@@ -12,8 +12,8 @@ from pathlib import Path
 
 import torch
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "sync_grasp_session11"))
-from lift_trace import make  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from play import make, play  # noqa: E402
 
 
 def run(processed, overrides, first: float, t_switch: float, second: float) -> dict:
@@ -21,26 +21,19 @@ def run(processed, overrides, first: float, t_switch: float, second: float) -> d
     names = env.sim.info.actuator_joint_names()
     left = torch.as_tensor([names[i].startswith("left/") for i in flex])
     flex = torch.as_tensor(flex)
-    td = env.reset()
-    z0 = float(env.reader.read().kp["base"][0, :, 2].min())
-    best, last, air, t_lift = 0.0, 0, 0.0, None
-    for step in range(900):
+    t_lift = []  # the first control step past the reach
+
+    def action(step):
+        if not t_lift:
+            t_lift.append(step * env.dt)
         a = torch.zeros(env.n, env.nu)
-        if int(env.seg[0]) >= 1:
-            t_lift = step * env.dt if t_lift is None else t_lift
-            late = step * env.dt - t_lift >= t_switch
-            a[:, flex] = torch.where(left, torch.tensor(second if late else first), torch.tensor(0.1))
-        td["action"] = a
-        nxt = env.step(td)["next"]
-        dz = float(env.reader.read().kp["base"][0, :, 2].min()) - z0
-        if abs(dz) < 1.0:  # (a simulation that blew up reads metres)
-            best, air = max(best, dz), air + env.dt * (dz >= 0.03)
-        last = max(last, int(env.seg[0]))
-        if bool(nxt["done"][0]):
-            break
-        td = nxt.clone()
-    return {"base_lift_mm": round(1e3 * best), "last_segment": last, "base_in_air_s": round(air, 2),
-            "success": bool(env.success[0])}
+        late = step * env.dt - t_lift[0] >= t_switch
+        a[:, flex] = torch.where(left, torch.tensor(second if late else first), torch.tensor(0.1))
+        return a
+
+    r = play(env, action)
+    return {"base_lift_mm": round(1e3 * r["lift"]), "last_segment": r["last_segment"],
+            "base_in_air_s": r["base_in_air_s"], "success": r["success"]}
 
 
 def main() -> None:
