@@ -99,6 +99,11 @@ def test_base_post_stands_on_the_tab_end_and_is_counted_once_in_the_mass():
     # the bar stops where the post starts: 3 x 7 x 1.5 cm of bar plus 3 x 3 x 7 cm of post
     extra = sum(p.volume for p in b.pieces) - sum(p.volume for p in plain.pieces)
     assert abs(extra - (0.03 * 0.07 * 0.015 + 0.03 * 0.03 * 0.07)) < 1e-9
+    # what the left hand holds up by the post (docs/results/sync_grasp_session12/): 197 g, its centre of
+    # mass 99 mm from the post's axis (y = 0.125)
+    shape = b.visual
+    shape.density = b.density
+    assert abs(shape.mass - 0.197) < 0.001 and abs((0.125 - shape.center_mass[1]) - 0.099) < 0.001
     bar, post = b.colliders[-2:]
     assert _inside(post, np.array([[0.0, 0.125, 0.06]]))[0] and not _inside(bar, np.array([[0.0, 0.125, 0.06]]))[0]
     assert _inside(bar, np.array([[0.0, 0.08, 0.01]]))[0] and not _inside(post, np.array([[0.0, 0.08, 0.01]]))[0]
