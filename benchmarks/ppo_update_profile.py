@@ -41,6 +41,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import torch  # noqa: E402
 from tensordict import TensorDict  # noqa: E402
 
+from demobot.rl.ppo import GPU_FAST as FAST  # noqa: E402
 from demobot.rl.ppo import PPO, PPOConfig  # noqa: E402
 
 OBS, ACT, T = 280, 46, 24  # the sync task's observation and residual sizes, the report's steps per env
@@ -82,9 +83,6 @@ def time_update(cfg: PPOConfig, n: int, device: torch.device, obs_dim: int = OBS
         _sync(device)
         best_u = min(best_u, time.perf_counter() - t0)
     return best_u, best_r, cfg.num_learning_epochs * cfg.mini_batches(n * cfg.num_steps_per_env)
-
-
-FAST = {"cuda_graph": True, "fused_adam": True, "matmul_precision": "high"}
 
 
 def graph_max_param_diff(n: int, device: torch.device, **graph_cfg) -> float:

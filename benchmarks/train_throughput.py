@@ -33,6 +33,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import torch  # noqa: E402
 
+from demobot.rl.ppo import GPU_FAST, as_overrides  # noqa: E402
+
 
 def _sync(device):
     if torch.device(device).type == "cuda":
@@ -145,7 +147,7 @@ def main():
     # (env graph, PPO graph) per row: the eager row, then the graphed one
     modes = [(False, False)] + ([(args.cuda_graph, args.ppo_graph)] if args.cuda_graph or args.ppo_graph else [])
     modes += [(False, "fast")] if args.fast else []
-    fast = ["ppo.cuda_graph=true", "ppo.fused_adam=true", "ppo.matmul_precision=high"]
+    fast = as_overrides(GPU_FAST)
     for n in [int(x) for x in args.worlds.split(",") if x]:
         for graph, ppo_graph in modes:
             ppo = fast if ppo_graph == "fast" else [f"ppo.cuda_graph={ppo_graph}"]

@@ -92,6 +92,16 @@ class PPOConfig:
         return max(1, min(self.num_mini_batches, samples // max(1, self.min_mini_batch_size)))
 
 
+# The GPU settings the speed benchmarks measure as their "fast" row (ppo_update_profile, train_throughput):
+# the minibatch step graphed, Adam fused, TF32 matrix products.
+GPU_FAST = {"cuda_graph": True, "fused_adam": True, "matmul_precision": "high"}
+
+
+def as_overrides(settings: dict, group: str = "ppo") -> list[str]:
+    """Hydra overrides for a dict of settings: {"cuda_graph": True} -> ["ppo.cuda_graph=true"]."""
+    return [f"{group}.{k}={str(v).lower() if isinstance(v, bool) else v}" for k, v in settings.items()]
+
+
 def gaussian_kl(loc_old: torch.Tensor, scale_old: torch.Tensor, loc: torch.Tensor, scale: torch.Tensor) -> torch.Tensor:
     """KL(old || new) of diagonal Gaussians, summed over the action dimension: [B, A] x 4 -> [B]."""
     return (torch.log(scale / scale_old) + (scale_old.square() + (loc_old - loc).square()) / (2.0 * scale.square())

@@ -4,6 +4,7 @@ learn differently; a checkpoint keeps the loading run's choice, whatever run sav
 import pytest
 import torch
 
+from demobot.rl.ppo import PPOConfig
 from tests.rl.test_ppo_graph_path import assert_same, make, train
 
 
@@ -48,3 +49,15 @@ def test_the_captured_step_with_a_fused_adam_matches_the_default_path_on_the_gpu
     sa, sb = train(a, 2), train(b, 2)
     assert b._capture and b._graph is not None  # captured, not fallen back
     assert_same(a, b, sa, sb, **GPU_TOL)
+
+
+def test_the_benchmarks_fast_settings_compose_as_overrides():
+    """train_throughput passes GPU_FAST to Hydra, ppo_update_profile to PPOConfig: one definition for both."""
+    from omegaconf import OmegaConf
+
+    from demobot.rl.ppo import GPU_FAST, as_overrides
+
+    overrides = as_overrides(GPU_FAST)
+    assert overrides == ["ppo.cuda_graph=true", "ppo.fused_adam=true", "ppo.matmul_precision=high"]
+    parsed = OmegaConf.from_dotlist(overrides).ppo
+    assert PPOConfig(**parsed) == PPOConfig(**GPU_FAST)
