@@ -16,22 +16,33 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from play import make, play  # noqa: E402
 
 
-def run(processed, overrides, first: float, t_switch: float, second: float) -> dict:
-    env, flex = make(processed, overrides)
+def left_flexion(env, flex: list[int]) -> tuple[torch.Tensor, torch.Tensor]:
+    """(the flexion actuator ids as a tensor, which of them are the left hand's)."""
     names = env.sim.info.actuator_joint_names()
-    left = torch.as_tensor([names[i].startswith("left/") for i in flex])
-    flex = torch.as_tensor(flex)
-    t_lift = []  # the first control step past the reach
+    return torch.as_tensor(flex), torch.as_tensor([names[i].startswith("left/") for i in flex])
+
+
+def two_step(env, flex: list[int], first: float, t_switch: float, second: float):
+    """The residual ``play`` takes: left flexion at ``first`` rad for ``t_switch`` s past the reach, then
+    ``second``; the right hand's at 0.1. Its ``started`` list holds the lift's start time once it has run."""
+    flex, left = left_flexion(env, flex)
+    started = []  # the time of the first control step past the reach
 
     def action(step):
-        if not t_lift:
-            t_lift.append(step * env.dt)
+        if not started:
+            started.append(step * env.dt)
         a = torch.zeros(env.n, env.nu)
-        late = step * env.dt - t_lift[0] >= t_switch
+        late = step * env.dt - started[0] >= t_switch
         a[:, flex] = torch.where(left, torch.tensor(second if late else first), torch.tensor(0.1))
         return a
 
-    r = play(env, action)
+    action.started = started
+    return action
+
+
+def run(processed, overrides, first: float, t_switch: float, second: float) -> dict:
+    env, flex = make(processed, overrides)
+    r = play(env, two_step(env, flex, first, t_switch, second))
     return {"base_lift_mm": round(1e3 * r["lift"]), "last_segment": r["last_segment"],
             "base_in_air_s": r["base_in_air_s"], "success": r["success"]}
 

@@ -16,6 +16,7 @@ import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "sync_grasp_session12"))
 from play import make, play  # noqa: E402
+from two_step_squeeze import left_flexion  # noqa: E402
 
 
 def tilt_deg(quat: torch.Tensor) -> torch.Tensor:
@@ -27,9 +28,7 @@ def tilt_deg(quat: torch.Tensor) -> torch.Tensor:
 
 def run(processed, overrides, first: float, gain: float, cap: float) -> dict:
     env, flex = make(processed, overrides)
-    names = env.sim.info.actuator_joint_names()
-    left = torch.as_tensor([names[i].startswith("left/") for i in flex])
-    flex = torch.as_tensor(flex)
+    flex, left = left_flexion(env, flex)
     worst = [0.0]
 
     def action(step):
