@@ -7,6 +7,8 @@
 #            TRAIN_S seconds, eval
 #   PHASE=2, 3, ...: train for TRAIN_S more seconds (resuming the phase before), eval; each phase packs its
 #            results into $OUT. EXTRA: more overrides for training and eval (e.g. ppo.cuda_graph=true).
+#   WARM=<file>: on a machine without the phase before (it was taken back, or the session ended), go on from
+#            that phase's policy_phase*.pt (carried in, e.g. under .bench/) with fresh worlds (train.warm_start).
 # TASK=async (default sync) trains another task from .bench/train_<task>_scene.pkl and .bench/processed_<task>
 # (scripts/stage_gpu.sh builds both for TASKS="sync async").
 set -uo pipefail
@@ -19,6 +21,17 @@ pack() { tar czf "${OUT:-/tmp/out}/runs_phase$PHASE.tgz" -C "$R" --exclude='*.pt
 TASK=${TASK:-sync}
 common=(+task=$TASK sim=$SIM device=$DEVICE scene_file=.bench/train_${TASK}_scene.pkl train.processed=.bench/processed_$TASK
         hydra.output_subdir=null ${EXTRA:-})
+prev="$R/train$((PHASE - 1))"
+if [ "$PHASE" = 1 ]; then
+  from=null
+elif [ -d "$prev" ]; then
+  from="train.resume=$prev"
+elif [ -n "${WARM:-}" ]; then
+  from="train.warm_start=$(realpath "$WARM")"
+  prepare_gpu_run "$R"  # a fresh machine
+else
+  echo "PHASE=$PHASE: no $prev on this machine; set WARM to the phase before's policy file" >&2; exit 2
+fi
 if [ "$PHASE" = 1 ]; then
   prepare_gpu_run "$R"
   # the prior's replay runs beside the training (another process on the same GPU), not before it
@@ -29,7 +42,7 @@ if [ "$PHASE" = 1 ]; then
     done > "$R/prior_only.log" 2>&1 ) &
 fi
 python3 -m demobot "${common[@]}" stage=train train.num_envs="$N" train.iterations=100000 train.time_limit_s="$TRAIN_S" \
-  train.checkpoint_every=10 train.keep_checkpoints=1 train.export=false train.resume="$([ "$PHASE" = 1 ] && echo null || echo "$R/train$((PHASE - 1))")" \
+  train.checkpoint_every=10 train.keep_checkpoints=1 train.export=false $([ "$from" = null ] || echo "$from") \
   hydra.run.dir="$R/train$PHASE" 2>&1 | tail -5
 pack
 ck=$(ls "$R"/train$PHASE/checkpoints/*.pt | tail -1)

@@ -49,6 +49,8 @@ train:                # stage `train`: residual PPO (demobot/rl/trainer.py)
   keep_checkpoints: 3
   time_limit_s: null  # stop cleanly after this many seconds (checkpoint written; continue with resume)
   resume: null        # a checkpoint file, a run folder, or auto (the newest of this task/ablation/seed)
+  warm_start: null    # a policy-only checkpoint (scripts/policy_checkpoint.py): go on from its policy, optimizer,
+                      # curricula and counters with fresh worlds (a run moved to another machine)
   resume_search:      # where resume=auto looks (relative to the working directory)
     - outputs/${oc.select:task.task_name,no_task}/${hydra:runtime.choices.ablation}/seed${seed}/*
     - outputs/multirun/*/${oc.select:task.task_name,no_task}/${hydra:runtime.choices.ablation}/seed${seed}

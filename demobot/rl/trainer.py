@@ -5,6 +5,9 @@ One iteration = ``ppo.num_steps_per_env`` control steps of every world (TorchRL'
 everything the next iteration depends on — networks, optimizer, normalizers, the full simulator
 state of every world, episode bookkeeping, reset buffers, actuator draws, curricula and every RNG — so
 a resumed run logs the same metrics as one that was never interrupted (tested on the CPU backend).
+A warm start (``train.warm_start``) continues from a policy-only checkpoint instead: networks, optimizer,
+normalizers, curricula and counters, with fresh worlds, for a run moved to another machine (a GPU call
+brings back a few MB, not the worlds' reset buffers).
 """
 from __future__ import annotations
 
@@ -73,8 +76,15 @@ class Trainer:
     # --- resume ------------------------------------------------------------------------------------
     def _maybe_resume(self):
         path = find_resume(self.tcfg.get("resume"), resume_candidates(self.tcfg, exclude=self.run_dir))
+        warm = self.tcfg.get("warm_start")
+        if path is not None and warm:
+            from demobot.errors import ConfigError
+
+            raise ConfigError(f"train.resume found {path} and train.warm_start={warm} is set: give one of them")
         if path is None:
             self.td = self.env.reset()
+            if warm:
+                self._warm_start(warm)
             return None
         state = load_checkpoint(path, map_location="cpu")
         self.load_state(state)
@@ -87,15 +97,36 @@ class Trainer:
                 "env": self.env.state_dict(), "td": self.td.cpu().to_dict(), "rng": _rng_state(self.env.device),
                 "task": self.env.task.task_name, "obs_dim": self.env.obs_dim}
 
+    def _check_fits(self, state: dict, source) -> None:
+        from demobot.rl.checkpoint import CheckpointError
+
+        if state.get("task") != self.env.task.task_name or state.get("obs_dim") != self.env.obs_dim:
+            raise CheckpointError(f"{source}: checkpoint of task '{state.get('task')}' (obs {state.get('obs_dim')}) "
+                                  f"does not fit task '{self.env.task.task_name}' (obs {self.env.obs_dim})")
+
+    def _warm_start(self, path) -> None:
+        """Continue a run elsewhere from its policy-only checkpoint: what it learnt and where its curricula
+        stood, counters included (the metrics go on from its iteration); the worlds start afresh and the
+        success-gated reset's buffers refill, so this is not the bit-identical resume of ``load_state``."""
+        state = load_checkpoint(path, map_location="cpu")
+        self._check_fits(state, path)
+        self.iteration, self.env_steps = int(state["iteration"]), int(state["env_steps"])
+        self.ppo.load_state_dict(state["ppo"])
+        curricula = state.get("env", {}).get("curricula", {})
+        for k, cur in self.env.c.curricula.items():
+            if k in curricula:
+                cur.load_state_dict(curricula[k])
+        log.info("warm start from %s (iteration %d, %d env steps; fresh worlds)", path, self.iteration,
+                 self.env_steps)
+
     def load_state(self, state: dict) -> None:
         from demobot.rl.checkpoint import CheckpointError
 
         if state.get("policy_only"):
             raise CheckpointError("a policy-only checkpoint (save_policy_checkpoint) has no environment state to "
-                                  "resume from; evaluate it with stage=eval eval.checkpoint=<file>")
-        if state.get("task") != self.env.task.task_name or state.get("obs_dim") != self.env.obs_dim:
-            raise CheckpointError(f"checkpoint of task '{state.get('task')}' (obs {state.get('obs_dim')}) does not "
-                                  f"fit task '{self.env.task.task_name}' (obs {self.env.obs_dim})")
+                                  "resume from; continue it with train.warm_start=<file> (fresh worlds) or "
+                                  "evaluate it with stage=eval eval.checkpoint=<file>")
+        self._check_fits(state, "train.resume")
         self.iteration, self.env_steps = int(state["iteration"]), int(state["env_steps"])
         self.ppo.load_state_dict(state["ppo"])
         self.env.load_state_dict(state["env"])

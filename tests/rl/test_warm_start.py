@@ -1,0 +1,51 @@
+"""A run continued on another machine from its policy-only checkpoint (train.warm_start) goes on from the
+saved optimizer, curricula and counters with fresh worlds; giving both it and train.resume is an error."""
+import subprocess
+import sys
+
+from demobot.rl.checkpoint import load_checkpoint
+from tests.rl.test_resume import ROOT, _rows, _train
+
+
+def _adam_steps(ckpt) -> int:
+    return int(next(iter(load_checkpoint(ckpt)["ppo"]["optimizer"]["state"].values()))["step"])
+
+
+def test_warm_start_continues_optimizer_curricula_and_counters(sync_processed, tmp_path):
+    _train(sync_processed, tmp_path / "first", "train.iterations=2")
+    slim = tmp_path / "policy.pt"
+    subprocess.run([sys.executable, "scripts/policy_checkpoint.py", tmp_path / "first/checkpoints/ckpt_000002.pt",
+                    slim], cwd=ROOT, check=True, capture_output=True)
+    assert load_checkpoint(slim)["policy_only"] and "td" not in load_checkpoint(slim)
+
+    _train(sync_processed, tmp_path / "moved", "train.iterations=3", f"train.warm_start={slim}")
+    rows = _rows(tmp_path / "moved")
+    assert [int(r["iteration"]) for r in rows] == [3]
+    per_iter = int(_rows(tmp_path / "first")[0]["env_steps"])
+    assert int(rows[0]["env_steps"]) == 3 * per_iter
+    # Adam's step count goes on from the saved one: one more iteration's minibatch steps, not a fresh count
+    first, moved = _adam_steps(tmp_path / "first/checkpoints/ckpt_000002.pt"), _adam_steps(
+        tmp_path / "moved/checkpoints/ckpt_000003.pt")
+    assert first > 0 and moved == first + first // 2
+    saved = load_checkpoint(slim)["env"]["curricula"]
+    again = load_checkpoint(tmp_path / "moved/checkpoints/ckpt_000003.pt")["env"]["curricula"]
+    assert saved.keys() == again.keys() and saved  # every curriculum came across
+
+
+def test_resume_and_warm_start_together_is_a_one_line_error(sync_processed, tmp_path):
+    _train(sync_processed, tmp_path / "first", "train.iterations=1")
+    slim = tmp_path / "policy.pt"
+    subprocess.run([sys.executable, "scripts/policy_checkpoint.py", tmp_path / "first/checkpoints/ckpt_000001.pt",
+                    slim], cwd=ROOT, check=True, capture_output=True)
+    args = [sys.executable, "-m", "demobot", "+task=sync", "stage=train", "sim=mujoco",
+            f"train.processed={sync_processed}", "train.num_envs=1", "train.iterations=2",
+            f"train.resume={tmp_path / 'first'}", f"train.warm_start={slim}", f"hydra.run.dir={tmp_path}/run"]
+    p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 2
+    last = p.stderr.strip().splitlines()[-1]
+    assert last.startswith("demobot: error:") and "train.warm_start" in last
+    # and a policy-only file given to train.resume says what to do instead
+    args[-3] = f"train.resume={slim}"
+    args.pop(-2)
+    p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 2 and "train.warm_start=<file>" in p.stderr.strip().splitlines()[-1]
