@@ -46,13 +46,14 @@ python3 -m demobot "${common[@]}" stage=train train.num_envs="$N" train.iteratio
   hydra.run.dir="$R/train$PHASE" 2>&1 | tail -5
 pack
 ck=$(ls "$R"/train$PHASE/checkpoints/*.pt | tail -1)
+# the full checkpoint (reset buffers of every world) is over the 16 MB a call brings back; its policy is not,
+# and it is what a later phase on another machine (WARM=) or in another session goes on from
+python3 scripts/policy_checkpoint.py "$ck" "${OUT:-/tmp/out}/policy_phase${PHASE}_$(basename "$ck")"
 # at the task's final thresholds (eval.thresholds=final, the default) and at those training had got to
 for th in final trained; do
   python3 -m demobot "${common[@]}" stage=eval eval.episodes="$EPISODES" eval.video=false eval.checkpoint="$ck" \
     eval.thresholds=$th hydra.run.dir="$R/eval${PHASE}_$th" 2>&1 | tail -3
 done
-# the full checkpoint (reset buffers of every world) is over the 16 MB a call brings back; its policy is not
-python3 scripts/policy_checkpoint.py "$ck" "${OUT:-/tmp/out}/policy_phase${PHASE}_$(basename "$ck")"
 wait  # the prior's replay
 tail -3 "$R/prior_only.log" 2>/dev/null
 pack
