@@ -22,16 +22,7 @@ TASK=${TASK:-sync}
 common=(+task=$TASK sim=$SIM device=$DEVICE scene_file=.bench/train_${TASK}_scene.pkl train.processed=.bench/processed_$TASK
         hydra.output_subdir=null ${EXTRA:-})
 prev="$R/train$((PHASE - 1))"
-if [ "$PHASE" = 1 ]; then
-  from=null
-elif [ -d "$prev" ]; then
-  from="train.resume=$prev"
-elif [ -n "${WARM:-}" ]; then
-  from="train.warm_start=$(realpath "$WARM")"
-  prepare_gpu_run "$R"  # a fresh machine
-else
-  echo "PHASE=$PHASE: no $prev on this machine; set WARM to the phase before's policy file" >&2; exit 2
-fi
+from=()  # what the training goes on from: nothing (phase 1), the phase before on this machine, or WARM
 if [ "$PHASE" = 1 ]; then
   prepare_gpu_run "$R"
   # the prior's replay runs beside the training (another process on the same GPU), not before it
@@ -40,9 +31,16 @@ if [ "$PHASE" = 1 ]; then
       python3 -m demobot "${common[@]}" stage=eval ablation=prior_only eval.episodes="$EPISODES" eval.video=false \
         eval.thresholds=$th hydra.run.dir="$R/prior_only_$th"
     done > "$R/prior_only.log" 2>&1 ) &
+elif [ -d "$prev" ]; then
+  from=("train.resume=$prev")
+elif [ -n "${WARM:-}" ]; then
+  from=("train.warm_start=$(realpath "$WARM")")
+  prepare_gpu_run "$R"  # a fresh machine
+else
+  echo "PHASE=$PHASE: no $prev on this machine; set WARM to the phase before's policy file" >&2; exit 2
 fi
 python3 -m demobot "${common[@]}" stage=train train.num_envs="$N" train.iterations=100000 train.time_limit_s="$TRAIN_S" \
-  train.checkpoint_every=10 train.keep_checkpoints=1 train.export=false $([ "$from" = null ] || echo "$from") \
+  train.checkpoint_every=10 train.keep_checkpoints=1 train.export=false "${from[@]}" \
   hydra.run.dir="$R/train$PHASE" 2>&1 | tail -5
 pack
 ck=$(ls "$R"/train$PHASE/checkpoints/*.pt | tail -1)

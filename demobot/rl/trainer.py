@@ -82,9 +82,9 @@ class Trainer:
 
             raise ConfigError(f"train.resume found {path} and train.warm_start={warm} is set: give one of them")
         if path is None:
-            self.td = self.env.reset()
-            if warm:
+            if warm:  # before the first reset, so its observations see the loaded curricula
                 self._warm_start(warm)
+            self.td = self.env.reset()
             return None
         state = load_checkpoint(path, map_location="cpu")
         self.load_state(state)
@@ -97,21 +97,23 @@ class Trainer:
                 "env": self.env.state_dict(), "td": self.td.cpu().to_dict(), "rng": _rng_state(self.env.device),
                 "task": self.env.task.task_name, "obs_dim": self.env.obs_dim}
 
-    def _check_fits(self, state: dict, source) -> None:
+    def _load_learner(self, state: dict, source) -> None:
+        """What a resume and a warm start both take from a checkpoint: the counters and PPO's state, once
+        the checkpoint is known to be of this task and observation size."""
         from demobot.rl.checkpoint import CheckpointError
 
         if state.get("task") != self.env.task.task_name or state.get("obs_dim") != self.env.obs_dim:
             raise CheckpointError(f"{source}: checkpoint of task '{state.get('task')}' (obs {state.get('obs_dim')}) "
                                   f"does not fit task '{self.env.task.task_name}' (obs {self.env.obs_dim})")
+        self.iteration, self.env_steps = int(state["iteration"]), int(state["env_steps"])
+        self.ppo.load_state_dict(state["ppo"])
 
     def _warm_start(self, path) -> None:
         """Continue a run elsewhere from its policy-only checkpoint: what it learnt and where its curricula
         stood, counters included (the metrics go on from its iteration); the worlds start afresh and the
         success-gated reset's buffers refill, so this is not the bit-identical resume of ``load_state``."""
         state = load_checkpoint(path, map_location="cpu")
-        self._check_fits(state, path)
-        self.iteration, self.env_steps = int(state["iteration"]), int(state["env_steps"])
-        self.ppo.load_state_dict(state["ppo"])
+        self._load_learner(state, path)
         curricula = state.get("env", {}).get("curricula", {})
         for k, cur in self.env.c.curricula.items():
             if k in curricula:
@@ -126,9 +128,7 @@ class Trainer:
             raise CheckpointError("a policy-only checkpoint (save_policy_checkpoint) has no environment state to "
                                   "resume from; continue it with train.warm_start=<file> (fresh worlds) or "
                                   "evaluate it with stage=eval eval.checkpoint=<file>")
-        self._check_fits(state, "train.resume")
-        self.iteration, self.env_steps = int(state["iteration"]), int(state["env_steps"])
-        self.ppo.load_state_dict(state["ppo"])
+        self._load_learner(state, "train.resume")
         self.env.load_state_dict(state["env"])
         self.td = TensorDict(state["td"], batch_size=self.env.batch_size).to(self.env.device)
         _set_rng_state(state["rng"], self.env.device)

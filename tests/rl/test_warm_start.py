@@ -7,15 +7,20 @@ from demobot.rl.checkpoint import load_checkpoint
 from tests.rl.test_resume import ROOT, _rows, _train
 
 
+def _policy_file(run, iteration, out):
+    """The policy-only copy of ``run``'s checkpoint at ``iteration`` (what a GPU call brings back)."""
+    subprocess.run([sys.executable, "scripts/policy_checkpoint.py", run / f"checkpoints/ckpt_{iteration:06d}.pt", out],
+                   cwd=ROOT, check=True, capture_output=True)
+    return out
+
+
 def _adam_steps(ckpt) -> int:
     return int(next(iter(load_checkpoint(ckpt)["ppo"]["optimizer"]["state"].values()))["step"])
 
 
 def test_warm_start_continues_optimizer_curricula_and_counters(sync_processed, tmp_path):
     _train(sync_processed, tmp_path / "first", "train.iterations=2")
-    slim = tmp_path / "policy.pt"
-    subprocess.run([sys.executable, "scripts/policy_checkpoint.py", tmp_path / "first/checkpoints/ckpt_000002.pt",
-                    slim], cwd=ROOT, check=True, capture_output=True)
+    slim = _policy_file(tmp_path / "first", 2, tmp_path / "policy.pt")
     assert load_checkpoint(slim)["policy_only"] and "td" not in load_checkpoint(slim)
 
     _train(sync_processed, tmp_path / "moved", "train.iterations=3", f"train.warm_start={slim}")
@@ -34,18 +39,17 @@ def test_warm_start_continues_optimizer_curricula_and_counters(sync_processed, t
 
 def test_resume_and_warm_start_together_is_a_one_line_error(sync_processed, tmp_path):
     _train(sync_processed, tmp_path / "first", "train.iterations=1")
-    slim = tmp_path / "policy.pt"
-    subprocess.run([sys.executable, "scripts/policy_checkpoint.py", tmp_path / "first/checkpoints/ckpt_000001.pt",
-                    slim], cwd=ROOT, check=True, capture_output=True)
-    args = [sys.executable, "-m", "demobot", "+task=sync", "stage=train", "sim=mujoco",
-            f"train.processed={sync_processed}", "train.num_envs=1", "train.iterations=2",
-            f"train.resume={tmp_path / 'first'}", f"train.warm_start={slim}", f"hydra.run.dir={tmp_path}/run"]
-    p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
-    assert p.returncode == 2
-    last = p.stderr.strip().splitlines()[-1]
+    slim = _policy_file(tmp_path / "first", 1, tmp_path / "policy.pt")
+
+    def last_error_line(*continue_from):
+        args = [sys.executable, "-m", "demobot", "+task=sync", "stage=train", "sim=mujoco",
+                f"train.processed={sync_processed}", "train.num_envs=1", "train.iterations=2", *continue_from,
+                f"hydra.run.dir={tmp_path}/run"]
+        p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
+        assert p.returncode == 2
+        return p.stderr.strip().splitlines()[-1]
+
+    last = last_error_line(f"train.resume={tmp_path / 'first'}", f"train.warm_start={slim}")
     assert last.startswith("demobot: error:") and "train.warm_start" in last
     # and a policy-only file given to train.resume says what to do instead
-    args[-3] = f"train.resume={slim}"
-    args.pop(-2)
-    p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
-    assert p.returncode == 2 and "train.warm_start=<file>" in p.stderr.strip().splitlines()[-1]
+    assert "train.warm_start=<file>" in last_error_line(f"train.resume={slim}")
