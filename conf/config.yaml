@@ -37,6 +37,7 @@ env:                  # the residual-RL environment (demobot/envs/config.py)
   drop_height: 0.01   # m: an object this low during an in-air goal segment was dropped
   fall_height: 0.10   # m below the table top: the object left the table
   topple_drop: 0.03   # m: an object's highest keypoint this far below its start before a goal segment = knocked over (failure); null = off
+  grasp_region: null  # m: r_grasp to the surface within this of the demo's fingertips at the grasp; null = all (table 2)
   sync_window_s: 0.5  # B_sync window w
   velocity_feedforward: true  # the actuator's qd_des = the demo's velocity (false: 0, the arms lag the prior)
   cuda_graph: false   # each env step and masked reset replayed as one CUDA graph (CUDA + mujoco_warp; demobot/envs/step_graph.py)

@@ -21,6 +21,9 @@ class EnvConfig:
     fall_height: float = 0.10  # m below the table top: the object left the table
     topple_drop: float | None = 0.03  # m: an object whose highest keypoint sank this far below where it stood
     # at the episode's start, before a goal segment, was knocked over (a failure); None: not checked
+    # m: r_grasp measures to the object's surface within this of the demo's fingertips at the grasp (the part
+    # the person held); None: the whole surface (table 2)
+    grasp_region: float | None = None
     sync_window_s: float = 0.5  # B_sync: both hands' goal events this close in time
     velocity_feedforward: bool = True  # qd_des = the demo's velocity (actuator model eq.); false: qd_des = 0
     cuda_graph: bool = False  # each step and masked reset replayed as one CUDA graph (CUDA only; step_graph.py)
@@ -41,6 +44,8 @@ class EnvConfig:
             raise ConfigError(f"env.decimation must be >= 1, got {cfg.decimation}")
         if cfg.topple_drop is not None and cfg.topple_drop <= 0:
             raise ConfigError(f"env.topple_drop must be positive or null, got {cfg.topple_drop}")
+        if cfg.grasp_region is not None and cfg.grasp_region <= 0:
+            raise ConfigError(f"env.grasp_region must be positive or null, got {cfg.grasp_region}")
         if cfg.residual_clip is not None and cfg.residual_clip <= 0:
             raise ConfigError(f"method.residual_clip must be positive or null, got {cfg.residual_clip}")
         return cfg

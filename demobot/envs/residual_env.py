@@ -45,7 +45,7 @@ class ResidualEnv(EnvBase):
         prior = prior.to(dev)
         home = torch.as_tensor(info.home_qpos, dtype=torch.float32, device=dev)[self.reader.qpos_adr]
         self.prior = prior if cfg.motion_prior else prior.without_demo(home)
-        self.subgoals = SubGoals(self.task, comps.scene, self.prior, dev)
+        self.subgoals = SubGoals(self.task, comps.scene, self.prior, dev, cfg.grasp_region)
         self.dt = cfg.decimation * float(sim.model.opt.timestep)
         S = self.prior.num_segments
         self.seg_timeout = cfg.segment_timeout * self.prior.seg_duration.to(dev) + cfg.timeout_pad_s  # [S]

@@ -13,10 +13,10 @@ from demobot.rewards.base import RewardContext
 
 
 def pair_context(rd, robot: int, obj: str, goal_keypoints, height, stage, events: dict,
-                 thresholds: dict, reach_target=None) -> RewardContext:
+                 thresholds: dict, reach_target=None, surface=None) -> RewardContext:
     """The reward terms' view of one (hand, object) pair from a :class:`~demobot.envs.readout.Readout`."""
     return RewardContext(hand_pos=rd.palm[:, robot], fingertips=rd.tips[:, robot], object_com=rd.com[obj],
-                         object_surface=rd.surface[obj], object_keypoints=rd.kp[obj], goal_keypoints=goal_keypoints,
+                         object_surface=rd.surface[obj] if surface is None else surface, object_keypoints=rd.kp[obj], goal_keypoints=goal_keypoints,
                          object_height=height, stage=stage, events=events, thresholds=thresholds,
                          reach_target=reach_target)
 
@@ -30,7 +30,7 @@ def pair_rewards(env, rd, pq, seg, thresholds: dict, events: dict) -> tuple[torc
     parts: dict[str, torch.Tensor] = {k: torch.zeros(env.n, device=env.device) for k in env.c.rewards.terms}
     for p, (robot, obj) in enumerate(sg.pairs):
         ctx = pair_context(rd, robot, obj, env.prior.goals[obj][seg], pq.height[:, p], stage, events, thresholds,
-                           reach_target=pq.reach_target[:, p])
+                           reach_target=pq.reach_target[:, p], surface=sg.grasp_surface(rd, p))
         r, terms = env.c.rewards(ctx)
         on = active[:, p].float()
         total += on * r

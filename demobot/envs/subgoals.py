@@ -41,7 +41,7 @@ class PairQuantities:
 
 
 class SubGoals:
-    def __init__(self, task: TaskSpec, scene, prior: MotionPrior, device):
+    def __init__(self, task: TaskSpec, scene, prior: MotionPrior, device, grasp_region: float | None = None):
         info = scene.info
         robots = [r.name for r in info.robots]
         self.pairs = [(robots.index(task.hands[o.name]), o.name) for o in info.objects if task.hands.get(o.name)]
@@ -67,6 +67,9 @@ class SubGoals:
         untouched = torch.cat([torch.ones(1, P, dtype=torch.bool), ~moved[:-1]])  # [S, P] not moved before i
         self.reach_offset = demo_reach_offsets(scene, prior, self.pairs, untouched).to(device)
         self.symmetric = [info.object(o).axis_symmetric for _, o in self.pairs]
+        # [P] indices into each pair's object surface points that r_grasp measures to (env.grasp_region)
+        self.grasp_points = [torch.as_tensor(ix, dtype=torch.long, device=device) for ix in
+                             demo_grasp_points(scene, prior, self.pairs, untouched, stage, active, grasp_region)]
         goal_h = torch.stack([prior.goals[o][..., 2].min(-1).values for _, o in self.pairs], 1)  # [S, P]
         self.goal_height = (goal_h - self.table_top).to(device)
 
@@ -79,6 +82,10 @@ class SubGoals:
                 offset = quat_apply(r.quat[obj], offset)
             target.append(r.pos[obj] + offset)
         return torch.stack(target, 1)
+
+    def grasp_surface(self, r: Readout, p: int) -> torch.Tensor:
+        """[N, Q, 3] world: the surface points of pair ``p``'s object that r_grasp's fingertips are measured to."""
+        return r.surface[self.pairs[p][1]].index_select(1, self.grasp_points[p])
 
     def palms(self, r: Readout) -> torch.Tensor:
         """[N, P, 3] world: the palm of each pair's hand."""
@@ -138,4 +145,40 @@ def demo_reach_offsets(scene, prior: MotionPrior, pairs, untouched: torch.Tensor
             if not o.axis_symmetric:
                 offset = rot.T @ offset
             out[i, p] = torch.as_tensor(offset)
+    return out
+
+
+def demo_grasp_points(scene, prior: MotionPrior, pairs, untouched: torch.Tensor, stage: torch.Tensor,
+                      active: torch.Tensor, radius: float | None) -> list[np.ndarray]:
+    """Per pair, the indices of its object's sampled surface points within ``radius`` of one of the demo
+    hand's fingertips at the grasp (the keyframe that opens the pair's first grasp-and-lift segment);
+    every point where ``radius`` is None, the pair never lifts, or no point is that close.
+
+    r_grasp (table 2) measures each fingertip to the object's closest surface point, wherever it is: on
+    sync the policy met it with three fingertips resting on the base's bar while the thumb pushed the
+    block, and never lifted it (docs/results/learning_log.md, session 15). Measured to the part of the
+    object the person held (the post), the same reward asks for that grasp.
+    """
+    info = scene.info
+    out = [np.arange(len(info.object(obj).surface_points)) for _, obj in pairs]
+    if radius is None:
+        return out
+    d = mujoco.MjData(scene.model)
+    for p, (r, obj) in enumerate(pairs):
+        lifts = [i for i in range(1, prior.num_segments) if active[i, p] and int(stage[i]) == LIFT]
+        if not lifts:
+            continue
+        i = lifts[0]
+        f = int(prior.seg_end[i - 1])
+        d.qpos[:] = info.posture_qpos(prior.q[f].double().cpu().numpy(), {n: T[f] for n, T in prior.object_poses.items()})
+        mujoco.mj_kinematics(scene.model, d)
+        o = info.object(obj)
+        pos, rot = d.xpos[o.body].copy(), d.xmat[o.body].reshape(3, 3).copy()
+        if untouched[i, p]:  # it stands where the scene put it: the demo's estimate is off by its error
+            pos = np.asarray(o.init_pos, float)
+            mujoco.mju_quat2Mat(rot.reshape(9), np.asarray(o.init_quat, float))
+        tips = (d.xpos[list(info.robots[r].fingertip_bodies)] - pos) @ rot  # object frame
+        near = np.linalg.norm(o.surface_points[:, None] - tips[None], axis=-1).min(1) < radius
+        if near.any():
+            out[p] = np.flatnonzero(near)
     return out

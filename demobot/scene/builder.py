@@ -24,7 +24,7 @@ from demobot.scene.spec import SceneConfig
 # Collision groups as contype bits: a pair collides when one's contype meets the other's conaffinity.
 TABLE, OBJECT = 1, 2
 _ROBOT_BITS = (4, 8)
-SURFACE_SAMPLES = 64  # per object, for r_grasp's fingertip-to-surface distance
+SURFACE_SAMPLES = 512  # per object, for r_grasp's fingertip-to-surface distance (a 3x3-cm handle gets ~20)
 _GEOM_TYPE = {"box": mujoco.mjtGeom.mjGEOM_BOX, "capsule": mujoco.mjtGeom.mjGEOM_CAPSULE,
               "sphere": mujoco.mjtGeom.mjGEOM_SPHERE, "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER}
 

@@ -224,3 +224,23 @@ def test_the_reach_target_is_the_demos_palm_at_the_keyframe_carried_with_the_obj
     i = sum(k for _, k in e.obs_layout[:names.index("peg/palm_to_reach_target")])
     assert obs[1, i:i + 3].tolist() == pytest.approx([0.05, 0.0, 0.0], abs=1e-4)
     assert obs[0, i:i + 3].abs().max() < 1e-4
+
+
+def test_grasp_region_keeps_the_surface_the_demos_fingertips_held(sync_processed):
+    """env.grasp_region=0.03: r_grasp measures to the base's handle (the post at the bar's end, +y), not to
+    its block; a fingertip resting on the block's top is then far from the grasp surface."""
+    whole = env_for(sync_processed, n=1)
+    e = env_for(sync_processed, "env.grasp_region=0.03", n=1)
+    e.reset()
+    p_base = [p for p, (_, o) in enumerate(e.subgoals.pairs) if o == "base"][0]
+    pts = e.sim.info.object("base").surface_points
+    picked = e.subgoals.grasp_points[p_base].cpu().numpy()
+    assert len(whole.subgoals.grasp_points[p_base]) == len(pts)
+    assert 0 < len(picked) < len(pts) / 4
+    assert pts[picked, 1].min() > 0.09  # the post spans y 0.11-0.14 in the base's frame, the block +-0.04
+    rd = e.reader.read()
+    surface = e.subgoals.grasp_surface(rd, p_base)
+    assert surface.shape == (1, len(picked), 3)
+    on_block = rd.pos["base"][0] + torch.tensor([0.0, 0.0, 0.05])  # the block's top, 7 cm from the post
+    assert torch.cdist(on_block[None, None], surface).min() > 0.06
+    assert torch.cdist(on_block[None, None], rd.surface["base"]).min() < 0.02  # 512 random samples: ~1.5 cm apart

@@ -1,0 +1,23 @@
+"""A checkpoint's PPO policy and curricula loaded into an env: the action function the scripts here step with."""
+from hydra import compose, initialize_config_dir
+
+from demobot.app import CONF_DIR
+from demobot.rl.checkpoint import load_checkpoint
+from demobot.rl.ppo import PPO
+from demobot.rl.trainer import ppo_config
+
+
+def load_policy(env, checkpoint: str, sample: bool = False):
+    """td -> action [N, nu]: the mean (or, ``sample``, a draw as in training) of the checkpoint's policy; the
+    env's curricula are set to the checkpoint's (the thresholds it trained at)."""
+    with initialize_config_dir(CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=["+task=sync"])
+    state = load_checkpoint(checkpoint)
+    ppo = PPO(env.obs_dim, env.nu, ppo_config(cfg), env.device)
+    ppo.load_state_dict(state["ppo"])
+    ppo.eval_mode()
+    saved = state.get("env", {}).get("curricula", {})
+    for k, cur in env.c.curricula.items():
+        if k in saved:
+            cur.load_state_dict(saved[k])
+    return (lambda td: ppo.act(td.clone())["action"]) if sample else (lambda td: ppo.act_inference(td["observation"]))
