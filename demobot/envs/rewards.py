@@ -15,8 +15,9 @@ from demobot.rewards.base import RewardContext
 def pair_context(rd, robot: int, obj: str, goal_keypoints, height, stage, events: dict,
                  thresholds: dict, reach_target=None, surface=None) -> RewardContext:
     """The reward terms' view of one (hand, object) pair from a :class:`~demobot.envs.readout.Readout`."""
+    surface = rd.surface[obj] if surface is None else surface  # None: the whole surface (SubGoals.grasp_surface)
     return RewardContext(hand_pos=rd.palm[:, robot], fingertips=rd.tips[:, robot], object_com=rd.com[obj],
-                         object_surface=rd.surface[obj] if surface is None else surface, object_keypoints=rd.kp[obj], goal_keypoints=goal_keypoints,
+                         object_surface=surface, object_keypoints=rd.kp[obj], goal_keypoints=goal_keypoints,
                          object_height=height, stage=stage, events=events, thresholds=thresholds,
                          reach_target=reach_target)
 

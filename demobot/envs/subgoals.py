@@ -67,8 +67,9 @@ class SubGoals:
         untouched = torch.cat([torch.ones(1, P, dtype=torch.bool), ~moved[:-1]])  # [S, P] not moved before i
         self.reach_offset = demo_reach_offsets(scene, prior, self.pairs, untouched).to(device)
         self.symmetric = [info.object(o).axis_symmetric for _, o in self.pairs]
-        # [P] indices into each pair's object surface points that r_grasp measures to (env.grasp_region)
-        self.grasp_points = [torch.as_tensor(ix, dtype=torch.long, device=device) for ix in
+        # [P] indices into each pair's object surface points that r_grasp measures to (env.grasp_region);
+        # None: all of them
+        self.grasp_points = [None if ix is None else torch.as_tensor(ix, dtype=torch.long, device=device) for ix in
                              demo_grasp_points(scene, prior, self.pairs, untouched, stage, active, grasp_region)]
         goal_h = torch.stack([prior.goals[o][..., 2].min(-1).values for _, o in self.pairs], 1)  # [S, P]
         self.goal_height = (goal_h - self.table_top).to(device)
@@ -85,7 +86,8 @@ class SubGoals:
 
     def grasp_surface(self, r: Readout, p: int) -> torch.Tensor:
         """[N, Q, 3] world: the surface points of pair ``p``'s object that r_grasp's fingertips are measured to."""
-        return r.surface[self.pairs[p][1]].index_select(1, self.grasp_points[p])
+        surface, ix = r.surface[self.pairs[p][1]], self.grasp_points[p]
+        return surface if ix is None else surface.index_select(1, ix)
 
     def palms(self, r: Readout) -> torch.Tensor:
         """[N, P, 3] world: the palm of each pair's hand."""
@@ -118,6 +120,23 @@ class SubGoals:
         return (is_goal & in_air & self.active[seg] & (pq.height < drop_height)).any(1)
 
 
+def _pose_demo_keyframe(scene, d, prior: MotionPrior, frame: int) -> None:
+    """``d`` at the demo's posture of ``frame`` (robot joints and the demo's object poses), kinematics only."""
+    q = prior.q[frame].double().cpu().numpy()
+    d.qpos[:] = scene.info.posture_qpos(q, {n: T[frame] for n, T in prior.object_poses.items()})
+    mujoco.mj_kinematics(scene.model, d)
+
+
+def _object_pose(d, o, untouched: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(position [3], rotation [3, 3]) of object ``o`` in ``d``; an ``untouched`` object stands at the scene's
+    initial pose, which is exact, while the demo's estimate of it is off by the object estimator's error."""
+    pos, rot = d.xpos[o.body].copy(), d.xmat[o.body].reshape(3, 3).copy()
+    if untouched:
+        pos = np.asarray(o.init_pos, float)
+        mujoco.mju_quat2Mat(rot.reshape(9), np.asarray(o.init_quat, float))
+    return pos, rot
+
+
 def demo_reach_offsets(scene, prior: MotionPrior, pairs, untouched: torch.Tensor) -> torch.Tensor:
     """[S, P, 3] the demo's palm at each segment's keyframe relative to its object's origin (kinematics
     only): in the object's frame, or in world axes for an axis-symmetric object.
@@ -127,20 +146,14 @@ def demo_reach_offsets(scene, prior: MotionPrior, pairs, untouched: torch.Tensor
     object estimator's error, largest where the closing hand occludes it (23 mm on single_one_step's peg,
     more than delta_reach), while the prior's hand went where the person's went.
     """
-    m, info = scene.model, scene.info
-    d = mujoco.MjData(m)
-    poses = prior.object_poses
+    info = scene.info
+    d = mujoco.MjData(scene.model)
     out = torch.zeros(prior.num_segments, len(pairs), 3)
     for i in range(prior.num_segments):
-        f = int(prior.seg_end[i])
-        d.qpos[:] = info.posture_qpos(prior.q[f].double().cpu().numpy(), {n: T[f] for n, T in poses.items()})
-        mujoco.mj_kinematics(m, d)
+        _pose_demo_keyframe(scene, d, prior, int(prior.seg_end[i]))
         for p, (r, obj) in enumerate(pairs):
             o = info.object(obj)
-            pos, rot = d.xpos[o.body].copy(), d.xmat[o.body].reshape(3, 3).copy()
-            if untouched[i, p]:
-                pos = np.asarray(o.init_pos, float)
-                mujoco.mju_quat2Mat(rot.reshape(9), np.asarray(o.init_quat, float))
+            pos, rot = _object_pose(d, o, bool(untouched[i, p]))
             offset = d.xpos[info.robots[r].palm_body] - pos
             if not o.axis_symmetric:
                 offset = rot.T @ offset
@@ -149,10 +162,10 @@ def demo_reach_offsets(scene, prior: MotionPrior, pairs, untouched: torch.Tensor
 
 
 def demo_grasp_points(scene, prior: MotionPrior, pairs, untouched: torch.Tensor, stage: torch.Tensor,
-                      active: torch.Tensor, radius: float | None) -> list[np.ndarray]:
+                      active: torch.Tensor, radius: float | None) -> list[np.ndarray | None]:
     """Per pair, the indices of its object's sampled surface points within ``radius`` of one of the demo
     hand's fingertips at the grasp (the keyframe that opens the pair's first grasp-and-lift segment);
-    every point where ``radius`` is None, the pair never lifts, or no point is that close.
+    None (the whole surface) where ``radius`` is None, the pair never lifts, or no point is that close.
 
     r_grasp (table 2) measures each fingertip to the object's closest surface point, wherever it is: on
     sync the policy met it with three fingertips resting on the base's bar while the thumb pushed the
@@ -160,7 +173,7 @@ def demo_grasp_points(scene, prior: MotionPrior, pairs, untouched: torch.Tensor,
     object the person held (the post), the same reward asks for that grasp.
     """
     info = scene.info
-    out = [np.arange(len(info.object(obj).surface_points)) for _, obj in pairs]
+    out: list[np.ndarray | None] = [None] * len(pairs)
     if radius is None:
         return out
     d = mujoco.MjData(scene.model)
@@ -169,14 +182,9 @@ def demo_grasp_points(scene, prior: MotionPrior, pairs, untouched: torch.Tensor,
         if not lifts:
             continue
         i = lifts[0]
-        f = int(prior.seg_end[i - 1])
-        d.qpos[:] = info.posture_qpos(prior.q[f].double().cpu().numpy(), {n: T[f] for n, T in prior.object_poses.items()})
-        mujoco.mj_kinematics(scene.model, d)
+        _pose_demo_keyframe(scene, d, prior, int(prior.seg_end[i - 1]))
         o = info.object(obj)
-        pos, rot = d.xpos[o.body].copy(), d.xmat[o.body].reshape(3, 3).copy()
-        if untouched[i, p]:  # it stands where the scene put it: the demo's estimate is off by its error
-            pos = np.asarray(o.init_pos, float)
-            mujoco.mju_quat2Mat(rot.reshape(9), np.asarray(o.init_quat, float))
+        pos, rot = _object_pose(d, o, bool(untouched[i, p]))
         tips = (d.xpos[list(info.robots[r].fingertip_bodies)] - pos) @ rot  # object frame
         near = np.linalg.norm(o.surface_points[:, None] - tips[None], axis=-1).min(1) < radius
         if near.any():

@@ -235,7 +235,9 @@ def test_grasp_region_keeps_the_surface_the_demos_fingertips_held(sync_processed
     p_base = [p for p, (_, o) in enumerate(e.subgoals.pairs) if o == "base"][0]
     pts = e.sim.info.object("base").surface_points
     picked = e.subgoals.grasp_points[p_base].cpu().numpy()
-    assert len(whole.subgoals.grasp_points[p_base]) == len(pts)
+    assert whole.subgoals.grasp_points[p_base] is None  # the whole surface: rd.surface itself
+    rd_whole = whole.reader.read()
+    assert whole.subgoals.grasp_surface(rd_whole, p_base) is rd_whole.surface["base"]
     assert 0 < len(picked) < len(pts) / 4
     assert pts[picked, 1].min() > 0.09  # the post spans y 0.11-0.14 in the base's frame, the block +-0.04
     rd = e.reader.read()
