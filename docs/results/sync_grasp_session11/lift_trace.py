@@ -2,7 +2,8 @@
 
     [SQUEEZE=rad] [CLOSE_S=s] [SCENE=scene.pkl] python docs/results/sync_grasp_session11/lift_trace.py <processed> [overrides]
 
-HAND_GRIP_SCALE scales the hands' PD gain and torque limit (a what-if). BASE_MASS_SCALE scales the base's mass and inertia (a what-if). SQUEEZE adds that residual to every flexion joint of both hands from the lift segment on; CLOSE_S holds the
+HAND_GRIP_SCALE scales the hands' PD gain and torque limit (a what-if). OBJECT_FRICTION="slide,torsion" sets the
+objects' colliders' sliding and torsional friction (a what-if; MuJoCo takes the larger of the two geoms'). BASE_MASS_SCALE scales the base's mass and inertia (a what-if). SQUEEZE adds that residual to every flexion joint of both hands from the lift segment on; CLOSE_S holds the
 arms at the lift's first frame for that long while the fingers blend from the pre-grasp's open pose to the
 demo's (then the segment plays from its start). Prints, every other control step of the lift: each object's
 largest keypoint displacement and its lowest keypoint's height change (mm), and each hand's summed normal
@@ -37,6 +38,11 @@ def make(processed: str, overrides: list[str], close_s: float = 0.0):
         b = [o.body for o in env.sim.info.objects if o.name == "base"][0]
         env.sim.model.body_mass[b] *= scale
         env.sim.model.body_inertia[b] *= scale
+    if os.environ.get("OBJECT_FRICTION"):  # a what-if only: does a stickier contact hold the base?
+        slide, torsion = (float(v) for v in os.environ["OBJECT_FRICTION"].split(","))
+        m = env.sim.model
+        ids = [g for g in range(m.ngeom) if (m.geom(g).name or "").split("/")[-1].startswith("collider")]
+        m.geom_friction[ids, 0], m.geom_friction[ids, 1] = slide, torsion
     grip = float(os.environ.get("HAND_GRIP_SCALE", "1"))  # a what-if only: the hands' kp and torque limit
     if grip != 1.0:
         act = env.c.actuator
