@@ -19,6 +19,7 @@ from demobot import plugin_loader
 from demobot.app import CONF_DIR
 from demobot.diagnostics.prior_replay import _FLEXION, hand_forces
 from demobot.envs.build import make_env
+from demobot.scene.info import is_collider
 
 
 def make(processed: str, overrides: list[str], close_s: float = 0.0):
@@ -40,8 +41,8 @@ def make(processed: str, overrides: list[str], close_s: float = 0.0):
         env.sim.model.body_inertia[b] *= scale
     if os.environ.get("OBJECT_FRICTION"):  # a what-if only: does a stickier contact hold the base?
         slide, torsion = (float(v) for v in os.environ["OBJECT_FRICTION"].split(","))
-        m = env.sim.model
-        ids = [g for g in range(m.ngeom) if (m.geom(g).name or "").split("/")[-1].startswith("collider")]
+        m, bodies = env.sim.model, {o.body for o in env.sim.info.objects}
+        ids = [g for g in range(m.ngeom) if m.geom_bodyid[g] in bodies and is_collider(m, g)]
         m.geom_friction[ids, 0], m.geom_friction[ids, 1] = slide, torsion
     grip = float(os.environ.get("HAND_GRIP_SCALE", "1"))  # a what-if only: the hands' kp and torque limit
     if grip != 1.0:
