@@ -74,6 +74,8 @@ ppo:                  # report table 4 (demobot/rl/ppo.py: PPOConfig)
   learning_rate: 5.0e-4
   schedule: adaptive
   desired_kl: 0.008
+  min_learning_rate: 1.0e-5  # the adaptive schedule's bounds (rsl_rl's); at a few CPU worlds the KL can stay above 2x desired at the floor
+  max_learning_rate: 1.0e-2
   gamma: 0.99
   lam: 0.95
   clip_param: 0.2

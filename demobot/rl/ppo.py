@@ -63,6 +63,10 @@ class PPOConfig:
     learning_rate: float = 5e-4
     schedule: str = "adaptive"  # "adaptive" (KL-driven) or "fixed"
     desired_kl: float = 0.008
+    # the adaptive schedule's bounds (rsl_rl's, fixed there): with a few CPU worlds the KL can sit above
+    # 2 x desired_kl at the floor (sessions 16-17: 0.015-0.018 at 128 worlds), where the schedule no longer acts
+    min_learning_rate: float = 1e-5
+    max_learning_rate: float = 1e-2
     gamma: float = 0.99
     lam: float = 0.95
     clip_param: float = 0.2
@@ -153,6 +157,9 @@ class PPO:
         self.cfg = cfg = cfg if cfg is not None else PPOConfig()
         if cfg.schedule not in ("adaptive", "fixed"):
             raise ValueError(f"schedule must be 'adaptive' or 'fixed', got {cfg.schedule!r}")
+        if not 0 < cfg.min_learning_rate <= cfg.max_learning_rate:
+            raise ValueError(f"ppo.min_learning_rate ({cfg.min_learning_rate}) must be positive and at most "
+                             f"ppo.max_learning_rate ({cfg.max_learning_rate})")
         self.device = torch.device(device)
         self.actor, self.critic, self.obs_normalizer = build_actor_critic(
             obs_dim, act_dim, cfg.hidden_dims, cfg.activation, cfg.init_noise_std, self.device)
@@ -294,7 +301,8 @@ class PPO:
         kl = self._kl(mb)
         if self.cfg.schedule == "adaptive":
             # rsl_rl: the step about to be taken is sized by how far the policy already moved
-            self.learning_rate = adaptive_kl_lr(self.learning_rate, kl.item(), self.cfg.desired_kl)
+            self.learning_rate = adaptive_kl_lr(self.learning_rate, kl.item(), self.cfg.desired_kl,
+                                              min_lr=self.cfg.min_learning_rate, max_lr=self.cfg.max_learning_rate)
             self._set_lr(self.learning_rate)
         return self._optimize(mb, kl)
 
@@ -303,7 +311,8 @@ class PPO:
         mb = self._batch[self._idx]
         kl = self._kl(mb)
         if self.cfg.schedule == "adaptive":
-            adaptive_kl_lr_(self._lr, kl, self.cfg.desired_kl)
+            adaptive_kl_lr_(self._lr, kl, self.cfg.desired_kl, min_lr=self.cfg.min_learning_rate,
+                            max_lr=self.cfg.max_learning_rate)
         return self._optimize(mb, kl)
 
     def _optimize(self, mb: TensorDictBase, kl: torch.Tensor) -> torch.Tensor:

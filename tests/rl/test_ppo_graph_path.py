@@ -223,3 +223,18 @@ def test_checkpoints_move_between_the_paths_on_the_gpu():
             assert ppo.optimizer.param_groups[0]["capturable"] == cuda_graph
             assert_same(ref, ppo, train(ref, 1, first=1), train(ppo, 1, first=1), **GPU_TOL)
             assert ppo._graph is not None or not cuda_graph  # captured again after the load
+
+
+@pytest.mark.parametrize("cuda_graph", [False, True])
+def test_the_adaptive_rates_bounds_are_the_configs(cuda_graph):
+    # desired_kl far below any KL: every step shrinks the rate, to the configured floor (not rsl_rl's 1e-5)
+    ppo = make(cuda_graph=cuda_graph, desired_kl=1e-9, learning_rate=1e-5, min_learning_rate=2e-6)
+    assert [s["lr"] for s in train(ppo, 2)] == [pytest.approx(2e-6)] * 2
+    # far above: it grows to the configured ceiling
+    ppo = make(cuda_graph=cuda_graph, desired_kl=1e3, max_learning_rate=6e-4)
+    assert train(ppo, 1)[0]["lr"] == pytest.approx(6e-4)
+
+
+def test_the_adaptive_rates_bounds_are_checked():
+    with pytest.raises(ValueError, match="ppo.min_learning_rate"):
+        make(min_learning_rate=1e-2, max_learning_rate=1e-3)
