@@ -191,6 +191,8 @@ class PPO:
         self._capture = cfg.cuda_graph and self.device.type == "cuda"
         self._fused = bool(cfg.fused_adam) or None  # None: torch's own choice, as a plain Adam() makes
         self._lr = torch.tensor(self.learning_rate, dtype=torch.float64, device=self.device)
+        # the adaptive rule's settings, once for both paths (the float rule and its device twin)
+        self._kl_rule = {"desired_kl": cfg.desired_kl, "min_lr": cfg.min_learning_rate, "max_lr": cfg.max_learning_rate}
         if cfg.matmul_precision is not None:
             if cfg.matmul_precision not in ("highest", "high", "medium"):  # torch would only warn
                 raise ValueError(f"ppo.matmul_precision: {cfg.matmul_precision!r} is not one of highest, high, "
@@ -301,8 +303,7 @@ class PPO:
         kl = self._kl(mb)
         if self.cfg.schedule == "adaptive":
             # rsl_rl: the step about to be taken is sized by how far the policy already moved
-            self.learning_rate = adaptive_kl_lr(self.learning_rate, kl.item(), self.cfg.desired_kl,
-                                              min_lr=self.cfg.min_learning_rate, max_lr=self.cfg.max_learning_rate)
+            self.learning_rate = adaptive_kl_lr(self.learning_rate, kl.item(), **self._kl_rule)
             self._set_lr(self.learning_rate)
         return self._optimize(mb, kl)
 
@@ -311,8 +312,7 @@ class PPO:
         mb = self._batch[self._idx]
         kl = self._kl(mb)
         if self.cfg.schedule == "adaptive":
-            adaptive_kl_lr_(self._lr, kl, self.cfg.desired_kl, min_lr=self.cfg.min_learning_rate,
-                            max_lr=self.cfg.max_learning_rate)
+            adaptive_kl_lr_(self._lr, kl, **self._kl_rule)
         return self._optimize(mb, kl)
 
     def _optimize(self, mb: TensorDictBase, kl: torch.Tensor) -> torch.Tensor:

@@ -17,7 +17,8 @@ def _num(x: str) -> float:
 
 
 def main() -> None:
-    rows = list(csv.DictReader(open(sys.argv[1])))
+    with open(sys.argv[1], newline="") as f:
+        rows = list(csv.DictReader(f))
     out = csv.writer(sys.stdout)
     out.writerow(["iteration", "env_steps", "lift_started", "lift_completed", "align_started",
                   "reward_lift_progress_per_step", "grasp_reward_per_step"])
