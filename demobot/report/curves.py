@@ -9,18 +9,19 @@ Y = "subgoals_reached"  # episodes that ended in the iteration and started from 
 X = "env_steps"
 
 
-def seed_curve(rows: list[dict], smooth: int = 1) -> tuple[np.ndarray, np.ndarray]:
+def seed_curve(rows: list[dict], smooth: int = 1, y: str = Y) -> tuple[np.ndarray, np.ndarray]:
     """(env_steps, sub-goals) of one seed's iterations that ended an episode (NaN rows skipped), with a
-    trailing rolling mean over ``smooth`` such iterations (few episodes end per iteration: the raw curve is noisy)."""
-    pts = [(float(r[X]), float(r[Y])) for r in rows if _finite(r.get(Y)) and _finite(r.get(X))]
+    trailing rolling mean over ``smooth`` such iterations (few episodes end per iteration: the raw curve is noisy).
+    ``y``: another metric's column instead of sub-goals, with the same skipping and smoothing."""
+    pts = [(float(r[X]), float(r[y])) for r in rows if _finite(r.get(y)) and _finite(r.get(X))]
     if not pts:
         return np.zeros(0), np.zeros(0)
-    x, y = np.array(pts).T
+    x, v = np.array(pts).T
     if smooth > 1:
-        c = np.cumsum(np.concatenate([[0.0], y]))
-        lo = np.maximum(np.arange(len(y)) + 1 - smooth, 0)
-        y = (c[1:] - c[lo]) / (np.arange(len(y)) + 1 - lo)
-    return x, y
+        c = np.cumsum(np.concatenate([[0.0], v]))
+        lo = np.maximum(np.arange(len(v)) + 1 - smooth, 0)
+        v = (c[1:] - c[lo]) / (np.arange(len(v)) + 1 - lo)
+    return x, v
 
 
 def mean_curve(curves: list[tuple[np.ndarray, np.ndarray]]) -> dict:

@@ -5,11 +5,13 @@ and the dense lift reward per step.
 
     python docs/results/sync_lift_session18/plot_curve.py   # -> curve.png beside this file
 """
-import csv
 import math
 from pathlib import Path
 
 import matplotlib
+
+from demobot.report.collect import read_columns
+from demobot.report.curves import seed_curve
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -17,48 +19,42 @@ import matplotlib.pyplot as plt  # noqa: E402
 HERE = Path(__file__).resolve().parent
 RUNS = (("session 14 (table 2, 64 worlds)", HERE.parent / "train_sync_cpu_session14" / "metrics_columns.csv"),
         ("run H (+ dense lift reward, 128 worlds)", HERE / "metrics_columns.csv"))
-
-
-def rows_of(path):
-    return [r for r in csv.DictReader(open(path))]
+COLUMNS = ("env_steps", "reach_success_rate", "subgoals_reached", "grasp_and_lift_attempts",
+           "grasp_and_lift_success_rate", "reward/lift_progress")
 
 
 def mean_series(rows, key, k=50):
     """(env steps in M, mean of ``key`` over the last ``k`` iterations that logged it)."""
-    pts = [(int(r["env_steps"]) / 1e6, float(r[key])) for r in rows if r[key] not in ("", "nan")]
-    pts = [p for p in pts if not math.isnan(p[1])]
-    out = []
-    for i, (x, _) in enumerate(pts):
-        window = pts[max(0, i - k + 1): i + 1]
-        out.append((x, sum(y for _, y in window) / len(window)))
-    return out
+    x, y = seed_curve(rows, smooth=k, y=key)
+    return x / 1e6, y
 
 
 def completed_per_block(rows, block=100):
-    """(env steps in M at the block's end, lift segments completed in the block of ``block`` iterations)."""
-    out, count = [], 0.0
+    """(env steps in M at the block's end, lift segments completed in the block of ``block`` iterations);
+    per iteration as ``../sync_lift_session16/lift_segments.py`` counts them: ended x completed / ended."""
+    out, count = [], 0
     for i, r in enumerate(rows, 1):
-        attempts, rate = float(r["grasp_and_lift_attempts"] or 0), r["grasp_and_lift_success_rate"]
-        count += attempts * float(rate) if rate not in ("", "nan") else 0.0
+        done = r.get("grasp_and_lift_attempts", 0.0) * r.get("grasp_and_lift_success_rate", 0.0)
+        count += round(done) if math.isfinite(done) else 0  # the rate is NaN where none ended
         if i % block == 0:
-            out.append((int(r["env_steps"]) / 1e6, round(count)))
-            count = 0.0
+            out.append((r["env_steps"] / 1e6, count))
+            count = 0
     return out
 
 
 fig, (ax, bx) = plt.subplots(2, 1, figsize=(7.5, 6), sharex=True)
 cx = bx.twinx()
 for (label, path), colour in zip(RUNS, ("tab:blue", "tab:orange")):
-    rows = rows_of(path)
-    ax.plot(*zip(*mean_series(rows, "reach_success_rate")), color=colour, lw=1.2,
+    rows = read_columns(path, COLUMNS)
+    ax.plot(*mean_series(rows, "reach_success_rate"), color=colour, lw=1.2,
             label=f"{label}: reach segments completed / ended")
-    ax.plot(*zip(*mean_series(rows, "subgoals_reached")), color=colour, lw=0.8, ls="--",
+    ax.plot(*mean_series(rows, "subgoals_reached"), color=colour, lw=0.8, ls="--",
             label=f"{label}: sub-goals (of 5), episodes from s0")
     blocks = completed_per_block(rows)
     if blocks:
         bx.bar([x for x, _ in blocks], [n for _, n in blocks], width=0.08, color=colour, label=label)
     if "reward/lift_progress" in rows[0]:
-        cx.plot(*zip(*mean_series(rows, "reward/lift_progress")), color="grey", lw=0.9,
+        cx.plot(*mean_series(rows, "reward/lift_progress"), color="grey", lw=0.9,
                 label="run H: dense lift reward per step (right axis)")
 ax.set_ylabel("rate / sub-goals")
 ax.legend(fontsize=7, loc="upper left")
