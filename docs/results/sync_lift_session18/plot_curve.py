@@ -42,28 +42,41 @@ def completed_per_block(rows, block=100):
     return out
 
 
-fig, (ax, bx) = plt.subplots(2, 1, figsize=(7.5, 6), sharex=True)
-cx = bx.twinx()
-for (label, path), colour in zip(RUNS, ("tab:blue", "tab:orange")):
-    rows = read_columns(path, COLUMNS)
-    ax.plot(*mean_series(rows, "reach_success_rate"), color=colour, lw=1.2,
-            label=f"{label}: reach segments completed / ended")
-    ax.plot(*mean_series(rows, "subgoals_reached"), color=colour, lw=0.8, ls="--",
-            label=f"{label}: sub-goals (of 5), episodes from s0")
-    blocks = completed_per_block(rows)
-    if blocks:
-        bx.bar([x for x, _ in blocks], [n for _, n in blocks], width=0.08, color=colour, label=label)
-    if "reward/lift_progress" in rows[0]:
-        cx.plot(*mean_series(rows, "reward/lift_progress"), color="grey", lw=0.9,
-                label="run H: dense lift reward per step (right axis)")
-ax.set_ylabel("rate / sub-goals")
-ax.legend(fontsize=7, loc="upper left")
-ax.set_title("sync (post base), full method, seed 0, randomized initial poses, CPU MuJoCo")
-bx.set_ylabel("lift segments completed\nper 100 iterations")
-bx.set_xlabel("environment steps (M)")
-cx.set_ylabel("lift reward per step")
-h1, l1 = bx.get_legend_handles_labels()
-h2, l2 = cx.get_legend_handles_labels()
-bx.legend(h1 + h2, l1 + l2, fontsize=7, loc="upper left")
-fig.tight_layout()
-fig.savefig(HERE / "curve.png", dpi=120)
+def plot(runs, out, title, marks=()):
+    """``runs``: (label, rows) pairs, rows as ``read_columns`` gives them; ``marks``: (env steps in M, text)
+    vertical lines (where a run was resumed)."""
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(7.5, 6), sharex=True)
+    cx = bx.twinx()
+    for (label, rows), colour in zip(runs, ("tab:blue", "tab:orange", "tab:green")):
+        ax.plot(*mean_series(rows, "reach_success_rate"), color=colour, lw=1.2,
+                label=f"{label}: reach segments completed / ended")
+        ax.plot(*mean_series(rows, "subgoals_reached"), color=colour, lw=0.8, ls="--",
+                label=f"{label}: sub-goals (of 5), episodes from s0")
+        blocks = completed_per_block(rows)
+        if blocks:
+            bx.bar([x for x, _ in blocks], [n for _, n in blocks], width=0.08, color=colour, label=label)
+        if "reward/lift_progress" in rows[0]:
+            cx.plot(*mean_series(rows, "reward/lift_progress"), color="grey", lw=0.9,
+                    label=f"{label.split(' (')[0]}: dense lift reward per step (right axis)")
+    ax.set_ylabel("rate / sub-goals")
+    ax.legend(fontsize=7, loc="upper left")
+    for x, text in marks:
+        for axis in (ax, bx):
+            axis.axvline(x, color="k", lw=0.6, ls=":")
+        ax.text(x, 0.02, text, transform=ax.get_xaxis_transform(), fontsize=7, ha="right", va="bottom",
+                rotation=90)
+    ax.set_title(title)
+    bx.set_ylabel("lift segments completed\nper 100 iterations")
+    bx.set_xlabel("environment steps (M)")
+    cx.set_ylabel("lift reward per step")
+    h1, l1 = bx.get_legend_handles_labels()
+    h2, l2 = cx.get_legend_handles_labels()
+    bx.legend(h1 + h2, l1 + l2, fontsize=7, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+
+
+TITLE = "sync (post base), full method, seed 0, randomized initial poses, CPU MuJoCo"
+
+if __name__ == "__main__":
+    plot([(label, read_columns(path, COLUMNS)) for label, path in RUNS], HERE / "curve.png", TITLE)

@@ -2,7 +2,8 @@
 (reach rate, lift segments ended per iteration, lift segments completed / ended, sub-goals, grasp and dense
 lift reward per step), as markdown rows.
 
-    python docs/results/sync_lift_session18/range_table.py [metrics_columns.csv]   # default: run H's, beside this file
+    python docs/results/sync_lift_session18/range_table.py [metrics_columns.csv [edges]]
+    # defaults: run H's session-18 file beside this one and its ranges; edges in M steps, e.g. 13.64,15,16
 """
 import math
 import sys
@@ -22,8 +23,9 @@ def mean(rows, key):
 
 def main() -> None:
     path = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parent / "metrics_columns.csv"
+    edges = tuple(float(x) for x in sys.argv[2].split(",")) if len(sys.argv) > 2 else EDGES_M
     rows = read_columns(path, COLUMNS)
-    for lo, hi in zip(EDGES_M, EDGES_M[1:]):
+    for lo, hi in zip(edges, edges[1:]):
         part = [r for r in rows if lo * 1e6 <= r["env_steps"] < hi * 1e6]
         ended = [r.get("grasp_and_lift_attempts", 0.0) for r in part]
         done = sum(round(n * r["grasp_and_lift_success_rate"]) for n, r in zip(ended, part) if n)
