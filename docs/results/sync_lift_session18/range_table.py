@@ -27,6 +27,8 @@ def main() -> None:
     rows = read_columns(path, COLUMNS)
     for lo, hi in zip(edges, edges[1:]):
         part = [r for r in rows if lo * 1e6 <= r["env_steps"] < hi * 1e6]
+        if not part:
+            sys.exit(f"{path}: no iterations between {lo}M and {hi}M env steps (edges {edges})")
         ended = [r.get("grasp_and_lift_attempts", 0.0) for r in part]
         done = sum(round(n * r["grasp_and_lift_success_rate"]) for n, r in zip(ended, part) if n)
         print(f"| {lo}-{hi}M | {100 * mean(part, 'reach_success_rate'):.1f} % | {sum(ended) / len(part):.2f} | "

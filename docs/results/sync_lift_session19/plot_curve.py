@@ -14,8 +14,8 @@ from plot_curve import COLUMNS, TITLE, plot  # noqa: E402  (session 18's figure)
 from demobot.report.collect import read_columns  # noqa: E402
 
 session14 = read_columns(HERE.parent / "train_sync_cpu_session14" / "metrics_columns.csv", COLUMNS)
-run_h = (read_columns(HERE.parent / "sync_lift_session18" / "metrics_columns.csv", COLUMNS)
-         + read_columns(HERE / "metrics_columns.csv", COLUMNS))
-resumed_at = read_columns(HERE / "metrics_columns.csv", COLUMNS)[0]["env_steps"] / 1e6
+resumed = read_columns(HERE / "metrics_columns.csv", COLUMNS)
+run_h = read_columns(HERE.parent / "sync_lift_session18" / "metrics_columns.csv", COLUMNS) + resumed
+resumed_at = resumed[0]["env_steps"] / 1e6
 plot([("session 14 (table 2, 64 worlds)", session14), ("run H (+ dense lift reward, 128 worlds)", run_h)],
      HERE / "curve.png", TITLE, marks=[(resumed_at, "session 19 resumes run H")])
