@@ -33,6 +33,7 @@ env:                  # the residual-RL environment (demobot/envs/config.py)
   timeout_terminal: true  # that timeout is a failure: terminated, not bootstrapped (false: truncated)
   delta_reach: 0.01   # m: the palm this close to its reach target (the demo's palm at the reach keyframe, carried with the object)
   delta_lift: 0.05    # m of the object's lowest keypoint above the table
+  lift_hold_s: 0.0    # s it must stay that high before grasp_and_lift is met (0: at once, the report's; a toss met it)
   delta_goal: 0.02    # m mean keypoint distance (the goal_threshold curriculum overrides it)
   drop_height: 0.01   # m: an object this low during an in-air goal segment was dropped
   fall_height: 0.10   # m below the table top: the object left the table
@@ -82,6 +83,8 @@ ppo:                  # report table 4 (demobot/rl/ppo.py: PPOConfig)
   value_loss_coef: 0.5
   use_clipped_value_loss: true
   entropy_coef: 5.0e-5
+  bound_loss_coef: 0.0  # penalty on policy means beyond the residual clip (rl_games' bounds loss; 0 = off, table 4)
+  action_bound: null    # rad; null = method.residual_clip
   max_grad_norm: 1.0
   empirical_normalization: true
   value_normalization: true

@@ -16,6 +16,9 @@ class EnvConfig:
     timeout_terminal: bool = True
     delta_reach: float = 0.01  # m: the palm this close to the demo's palm at the reach keyframe, carried with the object
     delta_lift: float = 0.05  # m of the object's lowest keypoint above the table
+    # s the object must stay delta_lift up before grasp_and_lift counts as met; 0: the report's instant
+    # condition, which a base tossed past 5 cm met at its apex (11 of 21 sync align starts, learning_log session 20)
+    lift_hold_s: float = 0.0
     delta_goal: float = 0.02  # m mean keypoint distance; the goal_threshold curriculum overrides it
     drop_height: float = 0.01  # m: an object this low during an in-air goal segment was dropped
     fall_height: float = 0.10  # m below the table top: the object left the table
@@ -42,6 +45,8 @@ class EnvConfig:
         cfg = cls(**merged)
         if cfg.decimation < 1:
             raise ConfigError(f"env.decimation must be >= 1, got {cfg.decimation}")
+        if cfg.lift_hold_s < 0:
+            raise ConfigError(f"env.lift_hold_s must be >= 0, got {cfg.lift_hold_s}")
         if cfg.topple_drop is not None and cfg.topple_drop <= 0:
             raise ConfigError(f"env.topple_drop must be positive or null, got {cfg.topple_drop}")
         if cfg.grasp_region is not None and cfg.grasp_region <= 0:

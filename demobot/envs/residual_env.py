@@ -25,7 +25,7 @@ from demobot.envs.prior import MotionPrior
 from demobot.envs.readout import SceneReader
 from demobot.envs.rewards import pair_rewards
 from demobot.envs.step_graph import CapturedCall
-from demobot.envs.subgoals import GOAL, SubGoals
+from demobot.envs.subgoals import GOAL, LIFT, SubGoals
 from demobot.errors import ConfigError
 from demobot.tasks.spec import STAGE_TYPES
 
@@ -62,6 +62,7 @@ class ResidualEnv(EnvBase):
         self.seg_t = torch.zeros(self.n, **z)
         self.start_seg = torch.zeros(self.n, dtype=torch.long, **z)
         self.first_hit = torch.full((self.n, len(self.subgoals.pairs)), -1.0, **z)  # B_sync: time of each pair's goal
+        self.held = torch.zeros(self.n, len(self.subgoals.pairs), **z)  # s each pair's condition has held (lift_hold_s)
         self.ep_return = torch.zeros(self.n, **z)
         self.ep_len = torch.zeros(self.n, dtype=torch.long, **z)
         self.success = torch.zeros(self.n, dtype=torch.bool, **z)
@@ -218,6 +219,7 @@ class ResidualEnv(EnvBase):
         self.start_seg.copy_(torch.where(mask, start, self.start_seg))
         self.seg_t.masked_fill_(mask, 0.0)
         self.first_hit.masked_fill_(mask.unsqueeze(1), -1.0)
+        self.held.masked_fill_(mask.unsqueeze(1), 0.0)
         self.ep_return.masked_fill_(mask, 0.0)
         self.ep_len.masked_fill_(mask, 0)
         self.success.masked_fill_(mask, False)
@@ -236,6 +238,16 @@ class ResidualEnv(EnvBase):
         return TensorDict({"observation": obs, "reward": reward, "done": done, "terminated": terminated,
                            "truncated": truncated}, batch_size=self.batch_size, device=self.device)
 
+    def _held(self, done_seg: torch.Tensor, hit: torch.Tensor, seg: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """(done_seg, hit) with a grasp_and_lift condition counted only once it has held ``env.lift_hold_s``
+        on end: the object carried up, not tossed past delta_lift (which the instant condition takes)."""
+        if self.cfg.lift_hold_s <= 0:
+            return done_seg, hit
+        self.held.copy_(torch.where(hit, self.held + self.dt, torch.zeros((), device=self.device)))
+        lift = (self.prior.seg_stage[seg] == LIFT).unsqueeze(1)
+        hit = hit & (~lift | (self.held >= self.cfg.lift_hold_s - 1e-6))
+        return (hit | ~self.subgoals.active[seg]).all(1), hit
+
     def _step_tensors(self, action: torch.Tensor) -> tuple:
         """The step's work on tensors alone (one CUDA graph with ``env.cuda_graph``)."""
         target, qd_des = self.targets_and_velocity(action)
@@ -245,7 +257,7 @@ class ResidualEnv(EnvBase):
         rd = self.reader.read()
         seg, th = self.seg.clone(), self.thresholds()  # this step's segment; self.seg advances in place below
         pq = self.subgoals.quantities(rd, seg)
-        done_seg, hit = self.subgoals.reached(pq, seg, th)
+        done_seg, hit = self._held(*self.subgoals.reached(pq, seg, th), seg)
         self.seg_t.add_(self.dt)
         t = self._clock()
         self.first_hit.copy_(torch.where(hit & (self.first_hit < 0), t.unsqueeze(1), self.first_hit))
@@ -267,6 +279,7 @@ class ResidualEnv(EnvBase):
         self.seg.add_(advance.long())
         self.seg_t.masked_fill_(advance, 0.0)
         self.first_hit.masked_fill_(advance.unsqueeze(1), -1.0)
+        self.held.masked_fill_(advance.unsqueeze(1), 0.0)
         fell = (self._keypoint_z(rd, torch.amin) < self.subgoals.table_top - self.cfg.fall_height).any(1)
         dropped = self.subgoals.dropped(pq, seg, self.cfg.drop_height) & ~done_seg
         if self.cfg.topple_drop is not None:  # knocked over before it was held: this episode cannot succeed
@@ -322,7 +335,8 @@ class ResidualEnv(EnvBase):
         self.c.generator.set_state(state["generator"])
 
 
-_EPISODE_FIELDS = ("seg", "seg_t", "start_seg", "first_hit", "ep_return", "ep_len", "success", "top_start")
+# "held" (lift_hold_s) is missing from older checkpoints: it then stays at zero, as at a segment's start
+_EPISODE_FIELDS = ("seg", "seg_t", "start_seg", "first_hit", "held", "ep_return", "ep_len", "success", "top_start")
 
 
 class EpisodeStats:

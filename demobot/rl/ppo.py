@@ -43,8 +43,8 @@ log = logging.getLogger(__name__)
 # the per-sample fields one minibatch step needs (the rest of the rollout is only for GAE)
 _TRAIN_KEYS = ("observation", "action", LOG_PROB_KEY, "loc", "scale", "advantage", "value_target", "state_value")
 # what one minibatch step reports, in the order of its stats vector
-_STEP_STATS = ("loss_policy", "loss_value", "loss_entropy", "entropy", "kl", "clip_fraction", "value_clip_fraction",
-               "explained_variance")
+_STEP_STATS = ("loss_policy", "loss_value", "loss_entropy", "loss_bound", "entropy", "kl", "clip_fraction",
+               "value_clip_fraction", "explained_variance")
 # real training steps run uncaptured before a capture (PyTorch's recipe: cuBLAS handles, autograd's and Adam's
 # lazily built state, the allocator), on a side stream
 _WARMUP_STEPS = 3
@@ -73,6 +73,13 @@ class PPOConfig:
     value_loss_coef: float = 0.5
     use_clipped_value_loss: bool = True
     entropy_coef: float = 5e-5
+    # a penalty on the policy mean beyond +-action_bound, bound_loss_coef * sum_dims relu(|mean| - bound)^2
+    # (rl_games' bounds loss). The env clips the residual at method.residual_clip, so a mean past the clip
+    # executes the same action whatever the exploration noise: no learning signal reaches it and it
+    # random-walks away (session 20: the sync policy's arm means sat beyond the 0.25-rad clip in 76 % of
+    # the steps, median 0.44 rad). 0: off, table 4's PPO
+    bound_loss_coef: float = 0.0
+    action_bound: float | None = None  # None: no bound; ppo_config fills in method.residual_clip
     max_grad_norm: float = 1.0
     empirical_normalization: bool = True
     value_normalization: bool = True
@@ -296,6 +303,8 @@ class PPO:
             return_mean=float(raw_returns.mean()),
             action_std=float(self._actor_net.log_std.detach().exp().mean()),
         )
+        if cfg.action_bound is not None:  # the rollout's means the env clipped (see bound_loss_coef)
+            stats["beyond_bound"] = float((data["loc"].abs() > cfg.action_bound).float().mean())
         return stats
 
     def _eager_step(self, mb: TensorDictBase) -> torch.Tensor:
@@ -320,7 +329,8 @@ class PPO:
         cfg = self.cfg
         out = self.loss(mb)
         loss_value = out.get("loss_critic", torch.zeros((), device=self.device))
-        loss = out["loss_objective"] + loss_value + out["loss_entropy"]
+        loss_bound = self._bound_loss(mb)
+        loss = out["loss_objective"] + loss_value + out["loss_entropy"] + loss_bound
         self.optimizer.zero_grad(set_to_none=True)
         loss.backward()
         nn.utils.clip_grad_norm_(self.params, cfg.max_grad_norm)
@@ -329,6 +339,7 @@ class PPO:
             "loss_policy": out["loss_objective"],
             "loss_value": loss_value / cfg.value_loss_coef if cfg.value_loss_coef > 0 else loss_value,
             "loss_entropy": out["loss_entropy"],
+            "loss_bound": loss_bound,
             "entropy": out["entropy"],
             "kl": kl,
             "clip_fraction": out["clip_fraction"],
@@ -411,6 +422,14 @@ class PPO:
         for state in self.optimizer.state.values():
             if "step" in state:
                 state["step"] = state["step"].to(self.device if self._capture else "cpu")
+
+    def _bound_loss(self, mb: TensorDictBase) -> torch.Tensor:
+        """bound_loss_coef * mean over ``mb`` of sum_dims relu(|mean action| - action_bound)^2 (0 when off)."""
+        cfg = self.cfg
+        if cfg.bound_loss_coef <= 0 or cfg.action_bound is None:
+            return torch.zeros((), device=self.device)
+        loc, _ = self._actor_net(mb["observation"])
+        return cfg.bound_loss_coef * (loc.abs() - cfg.action_bound).clamp(min=0).square().sum(-1).mean()
 
     @torch.no_grad()
     def _kl(self, mb: TensorDictBase) -> torch.Tensor:

@@ -40,6 +40,12 @@ def ppo_config(cfg) -> PPOConfig:
         raw.setdefault("seed", int(cfg.get("seed", 0)))
     if "hidden_dims" in raw:
         raw["hidden_dims"] = tuple(raw["hidden_dims"])
+    if raw.get("action_bound") is None:  # the env's residual clip (None under ablation no_clip: no bound)
+        raw["action_bound"] = (cfg.get("method") or {}).get("residual_clip")
+    if raw.get("bound_loss_coef", 0.0) < 0:
+        from demobot.errors import ConfigError
+
+        raise ConfigError(f"ppo.bound_loss_coef must be >= 0, got {raw['bound_loss_coef']}")
     return PPOConfig(**raw)
 
 

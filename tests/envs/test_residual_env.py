@@ -246,3 +246,25 @@ def test_grasp_region_keeps_the_surface_the_demos_fingertips_held(sync_processed
     on_block = rd.pos["base"][0] + torch.tensor([0.0, 0.0, 0.05])  # the block's top, 7 cm from the post
     assert torch.cdist(on_block[None, None], surface).min() > 0.06
     assert torch.cdist(on_block[None, None], rd.surface["base"]).min() < 0.02  # 512 random samples: ~1.5 cm apart
+
+
+@pytest.mark.parametrize("hold_s, steps", [(0.0, 1), (0.1, 5)])
+def test_lift_hold_counts_a_lift_only_once_it_has_held(sync_processed, hold_s, steps):
+    """delta_lift below the table: every object meets the lift condition where it lies. With lift_hold_s it
+    must hold that long (0.1 s = 5 control steps of 0.02 s) before the segment completes and B_lift pays."""
+    e = env_for(sync_processed, "env.delta_lift=-1.0", f"env.lift_hold_s={hold_s}")
+    td = e.reset()
+    e.seg[:] = 1  # "lift"
+    bonus = []
+    for _ in range(steps):
+        assert e.seg.tolist() == [1, 1]
+        td["action"] = torch.zeros(2, e.nu)
+        out, td = e.step_and_maybe_reset(td)
+        bonus.append(e.stats.pop()["reward/lift_bonus"])
+    assert e.seg.tolist() == [2, 2] and e.held.eq(0).all()  # advanced on the last step; the hold restarts
+    assert bonus[-1] == pytest.approx(200.0) and sum(bonus[:-1]) == 0.0  # B_lift 100 per hand, paid once
+
+
+def test_lift_hold_must_not_be_negative(sync_processed):
+    with pytest.raises(Exception, match="lift_hold_s"):
+        env_for(sync_processed, "env.lift_hold_s=-0.1")

@@ -209,3 +209,46 @@ def test_ppo_learns_point_mass_reaching():
     # a zero residual leaves the masses where they start (about -1.05); reaching halves the distance or better
     assert early < -0.95
     assert late > early + 0.3, (early, late, rewards)  # seeds 0-3 give +0.5; a sign-flipped advantage -0.7
+
+
+def _mean_at(ppo, value: float) -> None:
+    """Every action mean ``value`` whatever the observation (the actor's last layer: zero weights, bias)."""
+    last = [m for m in ppo._actor_net.modules() if isinstance(m, torch.nn.Linear)][-1]
+    with torch.no_grad():
+        last.weight.zero_()
+        last.bias.fill_(value)
+
+
+def test_bound_loss_is_the_squared_excess_of_the_mean_past_the_bound():
+    ppo = PPO(5, 3, PPOConfig(bound_loss_coef=2.0, action_bound=0.25, **SMALL))
+    _mean_at(ppo, 0.75)
+    mb = fake_batch(ppo=ppo).reshape(-1)
+    # 2 x 3 dims x (0.75 - 0.25)^2 = 1.5 per sample, whatever the batch
+    assert float(ppo._bound_loss(mb).detach()) == pytest.approx(1.5)
+    _mean_at(ppo, -0.2)  # within the bound: no penalty
+    assert float(ppo._bound_loss(mb).detach()) == 0.0
+    assert float(PPO(5, 3, PPOConfig(action_bound=0.25, **SMALL))._bound_loss(mb).detach()) == 0.0  # coefficient 0: off
+
+
+def test_bound_loss_pulls_means_back_inside_the_clip_and_is_reported():
+    torch.manual_seed(0)
+    ppo = PPO(5, 3, PPOConfig(bound_loss_coef=10.0, action_bound=0.25, schedule="fixed", learning_rate=1e-2, **SMALL))
+    _mean_at(ppo, 0.75)
+    stats = ppo.update(fake_batch(ppo=ppo))
+    assert stats["beyond_bound"] == 1.0 and stats["loss_bound"] > 0.5  # the rollout's means were all past it
+    for _ in range(30):
+        stats = ppo.update(fake_batch(ppo=ppo))
+    mean = ppo.act_inference(torch.randn(64, 5))
+    assert mean.abs().median() < 0.5 and stats["beyond_bound"] < 1.0  # moved back towards +-0.25
+
+
+def test_ppo_config_bounds_the_mean_at_the_residual_clip_unless_told():
+    from demobot.errors import ConfigError
+    from demobot.rl.trainer import ppo_config
+    from tests.conftest import compose_config
+
+    assert ppo_config(compose_config("ppo.bound_loss_coef=1.0")).action_bound == 0.25  # method.residual_clip
+    assert ppo_config(compose_config("ablation=no_clip")).action_bound is None  # nothing clips: no bound
+    assert ppo_config(compose_config("ppo.action_bound=0.5")).action_bound == 0.5
+    with pytest.raises(ConfigError, match="bound_loss_coef"):
+        ppo_config(compose_config("ppo.bound_loss_coef=-1"))
