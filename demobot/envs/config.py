@@ -17,7 +17,7 @@ class EnvConfig:
     delta_reach: float = 0.01  # m: the palm this close to the demo's palm at the reach keyframe, carried with the object
     delta_lift: float = 0.05  # m of the object's lowest keypoint above the table
     # s the object must stay delta_lift up before grasp_and_lift counts as met; 0: the report's instant
-    # condition, which a base tossed past 5 cm met at its apex (11 of 21 sync align starts, learning_log session 20)
+    # condition, which an object tossed past 5 cm met at the toss's top (4 of 21 sync align starts, learning_log session 20)
     lift_hold_s: float = 0.0
     delta_goal: float = 0.02  # m mean keypoint distance; the goal_threshold curriculum overrides it
     drop_height: float = 0.01  # m: an object this low during an in-air goal segment was dropped
