@@ -2,7 +2,7 @@
 # One of a list of configs selected from this group: its content sits under its own name.
 goal_threshold:
   name: goal_threshold
-  start: 0.05
+  start: 0.15   # 5 cm until session 21: not even the prior's arms complete sync's align there (docs/results/sync_align_session21)
   end: 0.002
   factor: 0.8
   promote_at: 0.8

@@ -6,8 +6,10 @@ the threshold shrinks by ``factor`` until it reaches ``end``. The rate is pooled
 handful of segments, and 1 of 1 would promote on luck; at thousands of worlds every iteration decides. Two
 entries use it:
 
-- ``curriculum=goal_threshold``: delta_goal, 5 cm to millimetre level (the report's curriculum); it bridges
-  early exploration and the precise final insertion.
+- ``curriculum=goal_threshold``: delta_goal, 15 cm to millimetre level (the report's curriculum; it gives no
+  start); it bridges early exploration and the precise final insertion. It started at 5 cm until session 21,
+  where sync's align was never completed in ~10,000 segments: with the prior's own arms the best align of 23
+  comes to 5.4 cm, the median 9.9 (docs/results/sync_align_session21/).
 - ``curriculum=reach_threshold``: delta_reach, 5 cm to 1 cm around the reach target. The palm has to be
   within 1 cm of the demo's grasp before the grasp segment starts; from randomized object poses that is
   rarely met by exploration alone (sync: both palms at once), so the reach bonus and the segment switch
@@ -63,7 +65,7 @@ class ThresholdAnneal(Curriculum):
 class GoalThreshold(ThresholdAnneal):
     threshold = "delta_goal"
 
-    def __init__(self, start: float = 0.05, end: float = 0.002, factor: float = 0.8, promote_at: float = 0.8,
+    def __init__(self, start: float = 0.15, end: float = 0.002, factor: float = 0.8, promote_at: float = 0.8,
                  metric: str = "goal_success_rate", min_attempts: int = 20):
         super().__init__(start, end, factor, promote_at, metric, min_attempts)
 

@@ -1,7 +1,7 @@
 """Evaluation: episodes from s0 with randomized initial object poses, the deterministic policy (its mean).
 
 Every world runs its episodes back to back until ``episodes`` have finished; the first episode of
-world 0 is recorded (joint positions per control step) for the rollout video. Resets always go to s0
+world ``record_world`` (default 0) is recorded (joint positions per control step) for the rollout video. Resets always go to s0
 (``reset=initial`` with the run's object randomisation), whatever the training reset was.
 """
 from __future__ import annotations
@@ -56,5 +56,5 @@ def evaluate(env, policy, episodes: int, record_world: int = 0) -> dict:
         "per_episode": {"subgoals": sub.long().tolist(), "success": ep["success"][idx].tolist(),
                         "return": [round(float(x), 2) for x in ep["return"][idx]],
                         "dropped": ep["dropped"][idx].tolist(), "timeout": ep["timeout"][idx].tolist()},
-        "qpos_world0": frames,
+        "qpos_recorded": frames,
     }

@@ -69,6 +69,7 @@ def _set_thresholds(cfg, env, state) -> None:
 
 def run_eval(cfg, run_dir: Path) -> dict:
     from demobot.envs.build import make_env
+    from demobot.errors import ConfigError
     from demobot.rl.evaluate import evaluate
 
     run_dir = Path(run_dir)
@@ -78,8 +79,11 @@ def run_eval(cfg, run_dir: Path) -> dict:
     env = make_env(cfg, min(n, episodes), processed_dir(cfg, run_dir), reset_cfg={"name": "initial", **reset})
     policy, source, state = _policy(cfg, env, run_dir)
     _set_thresholds(cfg, env, state)
-    res = evaluate(env, policy, episodes)
-    frames = res.pop("qpos_world0")
+    world = int(cfg.eval.get("video_world", 0))
+    if not 0 <= world < env.n:
+        raise ConfigError(f"eval.video_world={world}: the eval runs worlds 0-{env.n - 1}")
+    res = evaluate(env, policy, episodes, record_world=world)
+    frames = res.pop("qpos_recorded")
     summary = {"stage": "eval", "task": env.task.task_name, "policy": source, "sim": env.sim.name,
                "thresholds": env.thresholds(), **res}
     if cfg.eval.video:
@@ -90,7 +94,7 @@ def run_eval(cfg, run_dir: Path) -> dict:
 
             render_qpos(env.sim.model, np.stack(frames), run_dir / "rollout.mp4", fps=round(1 / env.dt),
                         camera=cfg.eval.video_camera)
-            summary["video"] = str(run_dir / "rollout.mp4")
+            summary["video"], summary["video_world"] = str(run_dir / "rollout.mp4"), world
         except RenderUnavailable as e:
             warnings.warn(f"eval: no video ({e})")
             summary["video"] = None

@@ -24,7 +24,7 @@ class _Env:
     def __init__(self):
         self.stats, self.t = _Stats(), torch.zeros(2, dtype=torch.long)
         self.prior = SimpleNamespace(num_segments=5)
-        self.sim = SimpleNamespace(get=lambda f: torch.zeros(2, 3))
+        self.sim = SimpleNamespace(get=lambda f: torch.tensor([[0.0] * 3, [1.0] * 3]))  # world w's qpos: all w
 
     def reset(self):
         return TensorDict({"observation": torch.zeros(2, 1)}, batch_size=[2])
@@ -46,3 +46,11 @@ def test_keeps_each_worlds_first_episodes_in_world_order_not_the_first_to_finish
     res = evaluate(_Env(), lambda obs: torch.zeros(obs.shape[0], 1), episodes=3)
     assert res["per_episode"]["subgoals"] == [2, 2, 0]
     assert abs(res["subgoals_reached_mean"] - 4 / 3) < 1e-6
+
+
+def test_records_the_first_episode_of_the_world_asked_for():
+    # world 0's first episode ends at step 3: its start and steps 1-2 are recorded; world 1's ends at step 1
+    for world, frames in ((0, 3), (1, 1)):
+        res = evaluate(_Env(), lambda obs: torch.zeros(obs.shape[0], 1), episodes=2, record_world=world)
+        assert len(res["qpos_recorded"]) == frames
+        assert all((q == world).all() for q in res["qpos_recorded"])

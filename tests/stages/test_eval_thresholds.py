@@ -32,7 +32,7 @@ def test_trained_takes_the_checkpoints_curricula_and_the_start_for_the_prior():
     assert _th(env) == {"delta_goal": pytest.approx(0.03), "delta_reach": pytest.approx(0.02)}
     prior = _env()
     _set_thresholds(OmegaConf.create({"eval": {"thresholds": "trained"}}), prior, None)
-    assert _th(prior) == {"delta_goal": pytest.approx(0.05), "delta_reach": pytest.approx(0.05)}
+    assert _th(prior) == {"delta_goal": pytest.approx(0.15), "delta_reach": pytest.approx(0.05)}
 
 
 def test_an_unknown_mode_is_a_config_error_naming_the_field():

@@ -6,7 +6,8 @@ its hand (palm-to-object distance change), and how the segment ended (learning_l
     python docs/results/sync_align_session20/trace_align.py CKPT [N] [hydra overrides...] > trace.txt
 
 Writes a table per world and a summary; ``TRACE_JSON=path`` also writes the per-step series of the worlds
-that started align (for plot_align.py; ``.json.gz`` compressed).
+that started align (for plot_align.py; ``.json.gz`` compressed). ``ALIGN_ARM_SCALE=0`` runs the counterfactual
+where both arms follow the prior's joint targets alone once in align (the fingers keep the policy's residual).
 """
 import gzip
 import json
@@ -54,6 +55,10 @@ def trace(env, ppo, align: int = 2):
     robots = [env.sim.info.robots[r] for r, _ in pairs]
     arm_ids = [torch.as_tensor(rb.actuator_ids[:rb.n_arm], dtype=torch.long) for rb in robots]
     clip = env.cfg.residual_clip or float("inf")
+    # ALIGN_ARM_SCALE=0: the counterfactual where, in align, the arms follow the prior's joint targets alone
+    # (their residuals scaled by this factor; the fingers keep the policy's)
+    arm_scale = float(os.environ.get("ALIGN_ARM_SCALE", "1"))
+    all_arms = torch.cat(arm_ids)
     done = torch.zeros(n, dtype=torch.bool)
     series = {w: [] for w in range(n)}  # per step in align: (d_goal [P], height [P], palm-object [P], palm - prior's [P, 3])
     ended = {}
@@ -63,6 +68,9 @@ def trace(env, ppo, align: int = 2):
         seg = env.seg.clone()
         with torch.no_grad():
             td["action"] = ppo.act_inference(td["observation"])
+        if arm_scale != 1.0:
+            sel = torch.nonzero(seg == align).flatten()[:, None]
+            td["action"][sel, all_arms] = td["action"][sel, all_arms].clamp(-clip, clip) * arm_scale
         residual = td["action"].clamp(-clip, clip)
         out = env.step(td)
         rd = env.reader.read()
