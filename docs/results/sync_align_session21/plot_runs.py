@@ -28,7 +28,7 @@ def binned(rows: list[dict]) -> dict[str, np.ndarray]:
     edges = np.arange(it.min() - 1, it.max() + BIN, BIN)
     idx = np.digitize(it, edges) - 1
     keep = np.bincount(idx) == BIN  # full bins only
-    out = {"iteration": edges[:-1][keep[:len(edges) - 1]] + BIN}
+    out = {"iteration": edges[:-1][keep] + BIN}  # the last edge lies past the last iteration: one count per bin
     for s in ("grasp_and_lift", "goal"):
         done = np.bincount(idx, _col(rows, f"{s}_attempts") * _col(rows, f"{s}_success_rate"))
         out[s] = done[keep]

@@ -1,5 +1,5 @@
 """Copy a training checkpoint with one curriculum's threshold set to a new value, to resume from it
-(learning_log.md, session 21: align from a looser delta_goal than the curriculum's 5-cm start).
+(learning_log.md, session 21: align from a looser delta_goal than the curriculum's start then, 5 cm).
 
     python docs/results/sync_align_session21/set_curriculum.py CKPT OUT NAME DELTA
     # e.g. ... ckpt_009750.pt /tmp/zN_start.pt goal_threshold 0.10; then train.resume=/tmp/zN_start.pt
