@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# Re-split ../shared/device/stage.sh's two staging folders into three that each fit a device call beside
-# the tracked files (a call carries 64 MiB in all; the tracked tree is ~18 MB, .whl/s1 and .whl/s2 are
-# 48.7 and 49.2 MB): .whl/s1 = warp.so.xz.part00, .whl/s1b = warp.so.xz.part01, .whl/s2 = every wheel,
-# warp_lite and install.sh (~20 MB, room for .whl/s3 and .bench beside it). install.sh is unchanged: it
-# copies .whl/s2 into /root/stage, where the two earlier calls left the two parts. Idempotent.
+# Re-split ../shared/device/stage.sh's two staging folders into four that each fit a device call beside
+# the tracked files (a call carries 64 MiB in all; the tracked tree is ~28 MB since session 21, .whl/s1 and
+# .whl/s2 are 48.7 and 49.2 MB): .whl/s1, .whl/s1b, .whl/s1c = the compressed warp.so in three parts of
+# ~26 MB (two halves of 39 MB stopped fitting in session 22, at 67.2 of the 67.1 MB), .whl/s2 = every wheel,
+# warp_lite and install.sh (~20 MB, room for .whl/s3 and .bench beside it). install.sh is patched to join
+# the three parts; it copies .whl/s2 into /root/stage, where the three earlier calls left them. Idempotent.
 # Calls (docs/gpu.md): [.whl/s1] `mkdir -p /root/stage && cp .whl/s1/* /root/stage/`; [.whl/s1b]
-# `cp .whl/s1b/* /root/stage/`; [.whl/s2, .whl/s3, .bench] `bash .whl/s2/install.sh && <script>`.
+# `cp .whl/s1b/* /root/stage/`; [.whl/s1c] `cp .whl/s1c/* /root/stage/`;
+# [.whl/s2, .whl/s3, .bench] `bash .whl/s2/install.sh && <script>`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 W=.whl
@@ -14,4 +16,15 @@ mkdir -p "$W/s1b"
 [ -f "$W/s2/warp.so.xz.part01" ] && mv "$W/s2/warp.so.xz.part01" "$W/s1b/"
 for f in "$W"/s1/*.whl; do [ -e "$f" ] && mv "$f" "$W/s2/"; done
 [ -f "$W/s1/warp.so.xz.part00" ] && [ -f "$W/s1b/warp.so.xz.part01" ] || { echo "restage: a warp.so part is missing" >&2; exit 3; }
-du -sb "$W"/s1 "$W"/s1b "$W"/s2 | awk '{printf "%s %.1f MB\n", $2, $1/1e6}'
+if [ ! -f "$W/s1c/warp.so.xz.part02" ]; then
+  # rejoin the two halves and cut three parts (written beside, then moved: a stop half way leaves the halves)
+  mkdir -p "$W/s1c" "$W/tmp3"
+  size=$(cat "$W/s1/warp.so.xz.part00" "$W/s1b/warp.so.xz.part01" | wc -c)
+  cat "$W/s1/warp.so.xz.part00" "$W/s1b/warp.so.xz.part01" | split -d -a 2 -b $(( (size + 2) / 3 )) - "$W/tmp3/warp.so.xz.part"
+  mv "$W/tmp3/warp.so.xz.part00" "$W/s1/"; mv "$W/tmp3/warp.so.xz.part01" "$W/s1b/"; mv "$W/tmp3/warp.so.xz.part02" "$W/s1c/"
+  rmdir "$W/tmp3"
+fi
+# stage.sh's install.sh joins part00 and part01 only
+sed -i 's/cat warp.so.xz.part00 warp.so.xz.part01 |/cat warp.so.xz.part00 warp.so.xz.part01 warp.so.xz.part02 |/' "$W/s2/install.sh"
+grep -q 'part01 warp.so.xz.part02 |' "$W/s2/install.sh" || { echo "restage: could not patch $W/s2/install.sh" >&2; exit 4; }
+du -sb "$W"/s1 "$W"/s1b "$W"/s1c "$W"/s2 | awk '{printf "%s %.1f MB\n", $2, $1/1e6}'

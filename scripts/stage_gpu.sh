@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Everything a GPU session carries that git does not, rebuilt in a fresh checkout (about 12 minutes on the
 # 2-core CPU machine; each part is skipped when already there):
-#   .whl/s1, .whl/s1b, .whl/s2   the staged wheels (../shared/device/stage.sh, re-split by restage_gpu_wheels.sh)
+#   .whl/s1, .whl/s1b, .whl/s1c, .whl/s2   the staged wheels (../shared/device/stage.sh, re-split by restage_gpu_wheels.sh)
 #   .whl/s3                      tqdm (the GPU machine has none)
 #   .bench/sync_scene.pkl, .bench/train_sync_scene.pkl   the sync scene, no URDF assets needed there
 #   .bench/processed_sync/       the default synthetic sync demo, processed (stage=demo, stage=process)
@@ -13,9 +13,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export MUJOCO_GL=${MUJOCO_GL:-egl}
 for d in /.whl/ /.bench/; do grep -qx "$d" .git/info/exclude 2>/dev/null || echo "$d" >> .git/info/exclude; done
-if [ ! -d .whl/s1b ]; then
-  bash ../shared/device/stage.sh && bash scripts/restage_gpu_wheels.sh
-fi
+[ -d .whl/s1 ] || bash ../shared/device/stage.sh
+bash scripts/restage_gpu_wheels.sh  # idempotent: re-splits an older checkout's two warp.so parts into three
 if ! ls .whl/s3/tqdm-*.whl >/dev/null 2>&1; then
   mkdir -p .whl/s3 && python3 -m pip download -q --no-deps --only-binary=:all: --python-version 3.12 \
     --platform any tqdm -d .whl/s3
