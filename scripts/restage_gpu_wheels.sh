@@ -17,12 +17,21 @@ mkdir -p "$W/s1b"
 for f in "$W"/s1/*.whl; do [ -e "$f" ] && mv "$f" "$W/s2/"; done
 [ -f "$W/s1/warp.so.xz.part00" ] && [ -f "$W/s1b/warp.so.xz.part01" ] || { echo "restage: a warp.so part is missing" >&2; exit 3; }
 if [ ! -f "$W/s1c/warp.so.xz.part02" ]; then
-  # rejoin the two halves and cut three parts (written beside, then moved: a stop half way leaves the halves)
-  mkdir -p "$W/s1c" "$W/tmp3"
-  size=$(cat "$W/s1/warp.so.xz.part00" "$W/s1b/warp.so.xz.part01" | wc -c)
-  cat "$W/s1/warp.so.xz.part00" "$W/s1b/warp.so.xz.part01" | split -d -a 2 -b $(( (size + 2) / 3 )) - "$W/tmp3/warp.so.xz.part"
-  mv "$W/tmp3/warp.so.xz.part00" "$W/s1/"; mv "$W/tmp3/warp.so.xz.part01" "$W/s1b/"; mv "$W/tmp3/warp.so.xz.part02" "$W/s1c/"
-  rmdir "$W/tmp3"
+  # rejoin the two halves and cut three parts into tmp3, marked complete, then move them; part02 goes last,
+  # so a stop during the moves leaves tmp3 complete and the next run finishes the moves instead of rejoining
+  # a third with a half
+  mkdir -p "$W/s1c"
+  if [ ! -f "$W/tmp3/complete" ]; then
+    rm -rf "$W/tmp3" && mkdir "$W/tmp3"
+    size=$(( $(stat -c %s "$W/s1/warp.so.xz.part00") + $(stat -c %s "$W/s1b/warp.so.xz.part01") ))
+    cat "$W/s1/warp.so.xz.part00" "$W/s1b/warp.so.xz.part01" | split -d -a 2 -b $(( (size + 2) / 3 )) - "$W/tmp3/warp.so.xz.part"
+    touch "$W/tmp3/complete"
+  fi
+  for move in part00:s1 part01:s1b part02:s1c; do
+    f="$W/tmp3/warp.so.xz.${move%%:*}"
+    [ -f "$f" ] && mv "$f" "$W/${move##*:}/"
+  done
+  rm -rf "$W/tmp3"
 fi
 # stage.sh's install.sh joins part00 and part01 only
 sed -i 's/cat warp.so.xz.part00 warp.so.xz.part01 |/cat warp.so.xz.part00 warp.so.xz.part01 warp.so.xz.part02 |/' "$W/s2/install.sh"

@@ -1,5 +1,6 @@
 """scripts/restage_gpu_wheels.sh on a stand-in of ../shared/device/stage.sh's output: the three parts join
-back to the same compressed warp.so, install.sh joins all three, and a second run changes nothing."""
+back to the same compressed warp.so, install.sh joins all three, a second run changes nothing, and a run
+stopped while it moved the parts is finished by the next one."""
 import os
 import shutil
 import subprocess
@@ -52,3 +53,23 @@ def test_second_run_changes_nothing(tmp_path):
     before = _snapshot(tmp_path)
     _run(tmp_path)
     assert _snapshot(tmp_path) == before
+
+
+def test_run_stopped_during_the_moves_is_finished_by_the_next(tmp_path):
+    blob = _stage(tmp_path)
+    w = tmp_path / ".whl"
+    # the state a stop leaves after the split and the first move: part00 already a third, part01 still a half
+    tmp3 = w / "tmp3"
+    tmp3.mkdir()
+    third = (len(blob) + 2) // 3
+    (w / "s1b").mkdir()  # what the run did before the split
+    (w / "s2" / "warp.so.xz.part01").rename(w / "s1b" / "warp.so.xz.part01")
+    (w / "s1" / "a-1.0-py3-none-any.whl").rename(w / "s2" / "a-1.0-py3-none-any.whl")
+    (w / "s1" / "warp.so.xz.part00").write_bytes(blob[:third])
+    (tmp3 / "warp.so.xz.part01").write_bytes(blob[third:2 * third])
+    (tmp3 / "warp.so.xz.part02").write_bytes(blob[2 * third:])
+    (tmp3 / "complete").touch()
+    _run(tmp_path)
+    parts = [w / "s1" / "warp.so.xz.part00", w / "s1b" / "warp.so.xz.part01", w / "s1c" / "warp.so.xz.part02"]
+    assert b"".join(p.read_bytes() for p in parts) == blob
+    assert not tmp3.exists()
