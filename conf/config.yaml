@@ -32,6 +32,7 @@ env:                  # the residual-RL environment (demobot/envs/config.py)
   timeout_pad_s: 1.0  # ... plus this many seconds
   timeout_terminal: true  # that timeout is a failure: terminated, not bootstrapped (false: truncated)
   delta_reach: 0.01   # m: the palm this close to its reach target (the demo's palm at the reach keyframe, carried with the object)
+  delta_reach_rot: 0.26  # rad (15 deg): ... and turned this close to the demo palm's orientation there; null = position only (a wrist in place with the hand turned away met it: learning_log session 23)
   delta_lift: 0.05    # m of the object's lowest keypoint above the table
   lift_hold_s: 0.0    # s it must stay that high before grasp_and_lift is met (0: at once, the report's; a toss met it)
   delta_goal: 0.02    # m mean keypoint distance (the goal_threshold curriculum overrides it)

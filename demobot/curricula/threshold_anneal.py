@@ -14,6 +14,10 @@ entries use it:
   within 1 cm of the demo's grasp before the grasp segment starts; from randomized object poses that is
   rarely met by exploration alone (sync: both palms at once), so the reach bonus and the segment switch
   first come at 5 cm and tighten as reaching gets reliable (docs/results/learning_log.md, session 8).
+- ``curriculum=reach_rot_threshold``: delta_reach_rot, 0.8 rad to 0.26 (46 deg to 15 deg) between the palm's
+  orientation and the demo's at the reach keyframe. A policy that learnt the reach by the palm's position
+  alone (run S: 31 deg off at the median) completes no reach at 0.26 at once (100 iterations, session 23);
+  the bonus first comes at the orientations it has and tightens as reaching gets reliable.
 
 Evaluation uses ``finish()``: the threshold at ``end``, the precision the task asks for, whatever training got to.
 """
@@ -22,7 +26,7 @@ from demobot.curricula.registry import CURRICULUM
 
 
 class ThresholdAnneal(Curriculum):
-    threshold = ""  # the thresholds() key this entry controls (delta_reach, delta_goal)
+    threshold = ""  # the thresholds() key this entry controls (delta_reach, delta_reach_rot, delta_goal)
 
     def __init__(self, start: float, end: float, factor: float = 0.8, promote_at: float = 0.8, metric: str = "",
                  min_attempts: int = 20):
@@ -75,5 +79,14 @@ class ReachThreshold(ThresholdAnneal):
     threshold = "delta_reach"
 
     def __init__(self, start: float = 0.05, end: float = 0.01, factor: float = 0.8, promote_at: float = 0.8,
+                 metric: str = "reach_success_rate", min_attempts: int = 20):
+        super().__init__(start, end, factor, promote_at, metric, min_attempts)
+
+
+@CURRICULUM.register("reach_rot_threshold")
+class ReachRotThreshold(ThresholdAnneal):
+    threshold = "delta_reach_rot"
+
+    def __init__(self, start: float = 0.8, end: float = 0.26, factor: float = 0.8, promote_at: float = 0.8,
                  metric: str = "reach_success_rate", min_attempts: int = 20):
         super().__init__(start, end, factor, promote_at, metric, min_attempts)

@@ -15,6 +15,9 @@ class EnvConfig:
     # segment, so the timeout is part of the task; false: truncated, valued as if the episode went on
     timeout_terminal: bool = True
     delta_reach: float = 0.01  # m: the palm this close to the demo's palm at the reach keyframe, carried with the object
+    # rad: ... and turned this close to the demo palm's orientation there; None: the position alone (a wrist
+    # in place with the hand turned away met it: learning_log session 23)
+    delta_reach_rot: float | None = 0.26
     delta_lift: float = 0.05  # m of the object's lowest keypoint above the table
     # s the object must stay delta_lift up before grasp_and_lift counts as met; 0: the report's instant
     # condition, which an object tossed past 5 cm met at the toss's top (4 of 21 sync align starts, learning_log session 20)
@@ -49,6 +52,8 @@ class EnvConfig:
             raise ConfigError(f"env.lift_hold_s must be >= 0, got {cfg.lift_hold_s}")
         if cfg.topple_drop is not None and cfg.topple_drop <= 0:
             raise ConfigError(f"env.topple_drop must be positive or null, got {cfg.topple_drop}")
+        if cfg.delta_reach_rot is not None and cfg.delta_reach_rot <= 0:
+            raise ConfigError(f"env.delta_reach_rot must be positive or null, got {cfg.delta_reach_rot}")
         if cfg.grasp_region is not None and cfg.grasp_region <= 0:
             raise ConfigError(f"env.grasp_region must be positive or null, got {cfg.grasp_region}")
         if cfg.residual_clip is not None and cfg.residual_clip <= 0:

@@ -14,6 +14,7 @@ class Readout:
     q: torch.Tensor  # [N, nu] actuated joint positions
     qd: torch.Tensor  # [N, nu]
     palm: torch.Tensor  # [N, R, 3] each robot hand's palm (its end-effector)
+    palm_quat: torch.Tensor  # [N, R, 4] its orientation (wxyz, world)
     tips: torch.Tensor  # [N, R, F, 3] fingertips
     kp: dict  # object -> [N, K, 3] keypoints (world)
     com: dict  # object -> [N, 3]
@@ -58,5 +59,6 @@ class SceneReader:
             else:
                 vel[name] = qvel[:, o.dof_adr:o.dof_adr + 6].float()
         return Readout(q=qpos[:, self.qpos_adr].float(), qd=qvel[:, self.dof_adr].float(),
-                       palm=xpos[:, self.palm_bodies].float(), tips=xpos[:, self.tip_bodies].float(),
+                       palm=xpos[:, self.palm_bodies].float(),
+                       palm_quat=xquat[:, self.palm_bodies].float(), tips=xpos[:, self.tip_bodies].float(),
                        kp=kp, com=com, surface=surface, vel=vel, pos=obj_pos, quat=obj_quat)

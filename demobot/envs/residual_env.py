@@ -103,9 +103,12 @@ class ResidualEnv(EnvBase):
 
     # --- thresholds and targets ------------------------------------------------------------------
     def thresholds(self) -> dict:
-        th = {"delta_reach": self.cfg.delta_reach, "delta_lift": self.cfg.delta_lift, "delta_goal": self.cfg.delta_goal}
+        th = {"delta_reach": self.cfg.delta_reach, "delta_reach_rot": self.cfg.delta_reach_rot,
+              "delta_lift": self.cfg.delta_lift, "delta_goal": self.cfg.delta_goal}
         for cur in self.c.curricula.values():
             th.update(cur.thresholds())
+        if self.cfg.delta_reach_rot is None:  # off: the reach is the palm's position alone, curriculum or not
+            del th["delta_reach_rot"]
         return th
 
     def _clock(self) -> torch.Tensor:

@@ -4,7 +4,8 @@ Each (hand, object) pair of the task is a column; a segment acts on some of them
 current segment when every active pair meets the segment's stage condition:
 
     reach           d_h2o < delta_reach: the palm within delta_reach of where the demo's palm is at the
-                    segment's keyframe, carried with the object (the reach target)
+                    segment's keyframe, carried with the object (the reach target), and turned within
+                    delta_reach_rot of the demo's palm there (env.delta_reach_rot; None: position only)
     grasp_and_lift  the object's lowest keypoint is delta_lift above the table
     goal            d_goal (object keypoints to the keyframe's keypoints) < delta_goal
 
@@ -15,6 +16,11 @@ is met anywhere on a sphere around the object: a trained policy met it 0.08 s in
 swinging the arm, with the hand nowhere near the grasp (docs/results/learning_log.md, session 7). The
 target moves with the object's position, and with its rotation unless the object is axis-symmetric
 (any turn about a peg's axis gives the same grasp, and the open-loop prior keeps the demo's).
+
+The palm's orientation is part of the reach because the wrist point alone was met with the hand turned
+away: run S (session 23, docs/results/learning_log.md) completed 26 of 32 randomized reaches 0.66 s into
+the 4-s segment with the open right hand 31 deg (median) off the demo's and its fingertips 146 mm from the
+peg, so the closing fingers of the lift never touched it; the prior alone arrives 3-4 deg off.
 """
 from __future__ import annotations
 
@@ -27,7 +33,7 @@ import torch
 from demobot.envs.prior import MotionPrior
 from demobot.envs.readout import Readout
 from demobot.tasks.spec import STAGE_TYPES, TaskSpec
-from demobot.utils.rotations import quat_apply
+from demobot.utils.rotations import quat_apply, quat_mul
 
 REACH, LIFT, GOAL = (STAGE_TYPES.index(s) for s in ("reach", "grasp_and_lift", "goal"))
 
@@ -35,6 +41,7 @@ REACH, LIFT, GOAL = (STAGE_TYPES.index(s) for s in ("reach", "grasp_and_lift", "
 @dataclass
 class PairQuantities:
     d_h2o: torch.Tensor  # [N, P] palm to the reach target
+    rot_h2o: torch.Tensor  # [N, P] rad: the palm's turn away from the demo's at the reach keyframe
     reach_target: torch.Tensor  # [N, P, 3] world
     height: torch.Tensor  # [N, P] object's lowest keypoint above the table top
     d_goal: torch.Tensor  # [N, P] to the current segment's sub-goal
@@ -65,7 +72,8 @@ class SubGoals:
         stage = prior.seg_stage.cpu()
         moved = torch.cumsum((active & (stage != REACH)[:, None]).long(), 0) > 0  # [S, P] moved by segment i
         untouched = torch.cat([torch.ones(1, P, dtype=torch.bool), ~moved[:-1]])  # [S, P] not moved before i
-        self.reach_offset = demo_reach_offsets(scene, prior, self.pairs, untouched).to(device)
+        offset, quat = demo_reach_poses(scene, prior, self.pairs, untouched)
+        self.reach_offset, self.reach_quat = offset.to(device), quat.to(device)
         self.symmetric = [info.object(o).axis_symmetric for _, o in self.pairs]
         # [P] indices into each pair's object surface points that r_grasp measures to (env.grasp_region);
         # None: all of them
@@ -84,6 +92,18 @@ class SubGoals:
             target.append(r.pos[obj] + offset)
         return torch.stack(target, 1)
 
+    def reach_rotation_errors(self, r: Readout, seg: torch.Tensor) -> torch.Tensor:
+        """[N, P] rad: each pair's palm orientation to the demo's at the keyframe of segments ``seg`` (in
+        the object's frame; in world axes for an axis-symmetric object, as the reach target)."""
+        palm = r.palm_quat.index_select(1, self.pair_robots)  # [N, P, 4]
+        err = []
+        for p, (_, obj) in enumerate(self.pairs):
+            target = self.reach_quat[seg, p]  # [N, 4]
+            if not self.symmetric[p]:
+                target = quat_mul(r.quat[obj], target)
+            err.append(2 * torch.arccos((palm[:, p] * target).sum(-1).abs().clamp(max=1.0)))
+        return torch.stack(err, 1)
+
     def grasp_surface(self, r: Readout, p: int) -> torch.Tensor:
         """[N, Q, 3] world: the surface points of pair ``p``'s object that r_grasp's fingertips are measured to."""
         surface, ix = r.surface[self.pairs[p][1]], self.grasp_points[p]
@@ -101,12 +121,15 @@ class SubGoals:
             height.append(r.kp[obj][..., 2].min(-1).values - self.table_top)
             goal = self.prior.goals[obj][seg]  # [N, K, 3]
             d_goal.append(torch.linalg.norm(r.kp[obj] - goal, dim=-1).mean(-1))
-        return PairQuantities(d_h2o, target, torch.stack(height, 1), torch.stack(d_goal, 1))
+        return PairQuantities(d_h2o, self.reach_rotation_errors(r, seg), target, torch.stack(height, 1),
+                              torch.stack(d_goal, 1))
 
     def reached(self, pq: PairQuantities, seg: torch.Tensor, thresholds: dict) -> tuple[torch.Tensor, torch.Tensor]:
         """([N] bool segment completed, [N, P] bool each pair's condition) for worlds in segments ``seg``."""
         stage = self.prior.seg_stage[seg].unsqueeze(1)
         reach = pq.d_h2o < thresholds["delta_reach"]
+        if thresholds.get("delta_reach_rot") is not None:  # absent: the palm's position alone
+            reach = reach & (pq.rot_h2o < thresholds["delta_reach_rot"])
         lift = pq.height > thresholds["delta_lift"]
         goal = pq.d_goal < thresholds["delta_goal"]
         cond = torch.where(stage == REACH, reach, torch.where(stage == LIFT, lift, goal))
@@ -137,9 +160,10 @@ def _object_pose(d, o, untouched: bool) -> tuple[np.ndarray, np.ndarray]:
     return pos, rot
 
 
-def demo_reach_offsets(scene, prior: MotionPrior, pairs, untouched: torch.Tensor) -> torch.Tensor:
-    """[S, P, 3] the demo's palm at each segment's keyframe relative to its object's origin (kinematics
-    only): in the object's frame, or in world axes for an axis-symmetric object.
+def demo_reach_poses(scene, prior: MotionPrior, pairs, untouched: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """([S, P, 3], [S, P, 4] wxyz) the demo's palm at each segment's keyframe relative to its object's
+    origin, and its orientation (kinematics only): in the object's frame, or in world axes for an
+    axis-symmetric object.
 
     ``untouched`` [S, P]: the object has not been moved before segment i, so it stands at its initial pose
     of the scene, which the offset is taken from: the demo's estimate of it at the keyframe is off by the
@@ -149,16 +173,20 @@ def demo_reach_offsets(scene, prior: MotionPrior, pairs, untouched: torch.Tensor
     info = scene.info
     d = mujoco.MjData(scene.model)
     out = torch.zeros(prior.num_segments, len(pairs), 3)
+    quat = torch.zeros(prior.num_segments, len(pairs), 4)
     for i in range(prior.num_segments):
         _pose_demo_keyframe(scene, d, prior, int(prior.seg_end[i]))
         for p, (r, obj) in enumerate(pairs):
             o = info.object(obj)
             pos, rot = _object_pose(d, o, bool(untouched[i, p]))
-            offset = d.xpos[info.robots[r].palm_body] - pos
+            palm = info.robots[r].palm_body
+            offset, palm_rot = d.xpos[palm] - pos, d.xmat[palm].reshape(3, 3)
             if not o.axis_symmetric:
-                offset = rot.T @ offset
-            out[i, p] = torch.as_tensor(offset)
-    return out
+                offset, palm_rot = rot.T @ offset, rot.T @ palm_rot
+            q = np.zeros(4)
+            mujoco.mju_mat2Quat(q, np.ascontiguousarray(palm_rot).reshape(9))
+            out[i, p], quat[i, p] = torch.as_tensor(offset), torch.as_tensor(q)
+    return out, quat
 
 
 def demo_grasp_points(scene, prior: MotionPrior, pairs, untouched: torch.Tensor, stage: torch.Tensor,

@@ -103,10 +103,14 @@ def run_eval(cfg, run_dir: Path) -> dict:
     return summary
 
 
+def _threshold(key: str, value: float) -> str:
+    return f"{key} {value:.2g} rad" if key.endswith("_rot") else f"{key} {value * 100:.2g} cm"
+
+
 def _markdown(s: dict) -> str:
     return (f"# Eval: {s['task']}\n\npolicy: {s['policy']}  \nsim: {s['sim']}  \n"
             f"episodes: {s['episodes']} from randomized initial object poses (s0)  \n"
-            f"thresholds: {', '.join(f'{k} {v * 100:.2g} cm' for k, v in sorted(s['thresholds'].items()))}\n\n"
+            f"thresholds: {', '.join(_threshold(k, v) for k, v in sorted(s['thresholds'].items()))}\n\n"
             f"| sub-goals reached (mean ± std) | success rate |\n|---|---|\n"
             f"| {s['subgoals_reached_mean']:.2f} ± {s['subgoals_reached_std']:.2f} / {s['sub_goals']} | "
             f"{100 * s['success_rate']:.0f} % |\n\nper episode: {s['per_episode']['subgoals']}\n"

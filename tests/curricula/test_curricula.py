@@ -2,7 +2,7 @@ import pytest
 import torch
 
 from demobot.curricula.pre_grasp import PreGrasp
-from demobot.curricula.threshold_anneal import GoalThreshold, ReachThreshold
+from demobot.curricula.threshold_anneal import GoalThreshold, ReachRotThreshold, ReachThreshold
 from demobot.tasks.spec import STAGE_TYPES
 
 
@@ -35,6 +35,15 @@ def test_reach_threshold_anneals_delta_reach_on_reach_success_and_eval_jumps_to_
     assert c.thresholds()["delta_reach"] == pytest.approx(0.04)
     c.finish()
     assert c.thresholds()["delta_reach"] == pytest.approx(0.01)
+
+
+def test_reach_rot_threshold_anneals_the_palm_orientation_to_env_default():
+    c = ReachRotThreshold()  # 0.8 rad -> 0.26 on reach_success_rate >= 0.8
+    assert c.thresholds() == {"delta_reach_rot": pytest.approx(0.8)}
+    c.update({"reach_success_rate": 0.9, "reach_attempts": 20})
+    assert c.thresholds()["delta_reach_rot"] == pytest.approx(0.64)
+    c.finish()
+    assert c.thresholds()["delta_reach_rot"] == pytest.approx(0.26)
 
 
 def test_threshold_anneal_rejects_a_schedule_that_grows():

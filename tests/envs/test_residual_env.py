@@ -74,7 +74,7 @@ def test_no_segment_indexes_the_demo_by_global_time(sync_processed):
 
 
 def test_reaching_a_sub_goal_advances_pays_the_bonus_and_stores_the_state(sync_processed):
-    e = env_for(sync_processed, "env.delta_reach=1.0", "reset.p_init=0.0")  # every hand is "within reach"
+    e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=null", "reset.p_init=0.0")  # every hand is "within reach"
     td = e.reset()
     td["action"] = torch.zeros(2, e.nu)
     out, td = e.step_and_maybe_reset(td)
@@ -89,7 +89,7 @@ def test_reaching_a_sub_goal_advances_pays_the_bonus_and_stores_the_state(sync_p
 
 @pytest.mark.parametrize("terminal", [True, False])
 def test_timeout_fails_the_episode_and_success_gated_reset_resumes_from_the_stored_state(sync_processed, terminal):
-    e = env_for(sync_processed, "env.delta_reach=1.0", "reset.p_init=0.0", "env.segment_timeout=0.0",
+    e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=null", "reset.p_init=0.0", "env.segment_timeout=0.0",
                 "env.timeout_pad_s=0.05", f"env.timeout_terminal={str(terminal).lower()}")
     td = e.reset()
     td["action"] = torch.zeros(2, e.nu)
@@ -224,6 +224,43 @@ def test_the_reach_target_is_the_demos_palm_at_the_keyframe_carried_with_the_obj
     i = sum(k for _, k in e.obs_layout[:names.index("peg/palm_to_reach_target")])
     assert obs[1, i:i + 3].tolist() == pytest.approx([0.05, 0.0, 0.0], abs=1e-4)
     assert obs[0, i:i + 3].abs().max() < 1e-4
+
+
+def test_the_reach_asks_for_the_demos_palm_orientation_too(sync_processed):
+    """At the keyframe posture both palms are turned as the demo's (error ~0); the peg (axis-symmetric) turned
+    about z leaves its target orientation alone, the base turned 90 deg turns its target 90 deg; a wrist
+    (Panda joint 7) turned 0.5 rad keeps that palm on its position target but fails the reach's 0.26 rad."""
+    import math
+
+    e = env_for(sync_processed, n=4)
+    e.reset()
+    info = e.sim.info
+    qpos = e.sim.get("qpos").clone()
+    qpos[:, torch.as_tensor(info.actuator_qpos_adr)] = e.prior.q[int(e.prior.seg_end[0])].double()
+    peg, base = (next(o for o in info.objects if o.name == n) for n in ("peg", "base"))
+    qpos[1, peg.qpos_adr + 3:peg.qpos_adr + 7] = torch.tensor([math.cos(0.3), 0.0, 0.0, math.sin(0.3)])
+    qpos[2, base.qpos_adr + 3:base.qpos_adr + 7] = torch.tensor([math.cos(math.pi / 4), 0.0, 0.0, math.sin(math.pi / 4)])
+    p_peg = [p for p, (_, o) in enumerate(e.subgoals.pairs) if o == "peg"][0]
+    wrist = info.actuator_joint_names().index(f"{info.robots[e.subgoals.pairs[p_peg][0]].name}/panda_joint7")
+    qpos[3, info.actuator_qpos_adr[wrist]] += 0.5
+    e.sim.set("qpos", qpos)
+    e.sim.forward()
+    seg = torch.zeros(4, dtype=torch.long)
+    pq = e.subgoals.quantities(e.reader.read(), seg)
+    assert pq.rot_h2o[0].max() < 1e-3 and pq.rot_h2o[1].max() < 1e-3
+    assert pq.rot_h2o[2, 1 - p_peg] == pytest.approx(math.pi / 2, abs=1e-3)
+    assert pq.rot_h2o[3, p_peg] == pytest.approx(0.5, abs=1e-3) and pq.rot_h2o[3, 1 - p_peg] < 1e-3
+    # joint 7 turns the hand about the flange axis: the palm frame moves a little with it, so loosen delta_reach
+    th = {**e.thresholds(), "delta_reach": 0.05}
+    assert th["delta_reach_rot"] == pytest.approx(0.26)
+    assert e.subgoals.reached(pq, seg, th)[0].tolist() == [True, True, False, False]
+    off = env_for(sync_processed, "env.delta_reach_rot=null", n=1)  # the position alone, as the report's d_h2o
+    assert "delta_reach_rot" not in off.thresholds()
+    assert e.subgoals.reached(pq, seg, {**off.thresholds(), "delta_reach": 0.05})[0][3]
+    # the curriculum sets it (from 0.8 rad) unless the env turned it off
+    assert env_for(sync_processed, "+curriculum=reach_rot_threshold", n=1).thresholds()["delta_reach_rot"] == 0.8
+    assert "delta_reach_rot" not in env_for(sync_processed, "+curriculum=reach_rot_threshold",
+                                            "env.delta_reach_rot=null", n=1).thresholds()
 
 
 def test_grasp_region_keeps_the_surface_the_demos_fingertips_held(sync_processed):
