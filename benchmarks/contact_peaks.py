@@ -43,7 +43,8 @@ def main() -> None:
     plugin_loader.load_builtin()
     with initialize_config_dir(CONF_DIR, version_base="1.3"):
         cfg = compose("config", overrides=["sim=mujoco", f"+task={args.task}", f"scene_file={args.scene}",
-                                           "env.topple_drop=null", f"env.delta_reach={args.delta_reach}"])
+                                           "env.topple_drop=null", f"env.delta_reach={args.delta_reach}",
+                                           "env.delta_reach_rot=null"])  # past the reach whatever the hand's turn
     env = make_env(cfg, args.worlds, args.processed)
     if args.checkpoint:
         from demobot.rl.checkpoint import load_checkpoint

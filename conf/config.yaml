@@ -63,7 +63,7 @@ train:                # stage `train`: residual PPO (demobot/rl/trainer.py)
 eval:                 # stage `eval`: episodes from randomized initial object poses (always from s0)
   episodes: 20
   num_envs: null      # null = one world per episode
-  thresholds: final   # final: every curriculum at its end (delta_goal 2 mm, delta_reach 1 cm); trained: the checkpoint's
+  thresholds: final   # final: every curriculum at its end (delta_goal 2 mm, delta_reach 1 cm, delta_reach_rot 0.26 rad); trained: the checkpoint's
   checkpoint: null    # a .pt file, a run folder, or auto (newest of this task/ablation/seed); null = this run's own (auto for stage=eval alone)
   video: true         # rollout.mp4 of the first episode (needs offscreen GL: MUJOCO_GL=egl)
   video_world: 0      # whose first episode the video shows (one world per episode: episode k is world k)

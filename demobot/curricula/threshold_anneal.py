@@ -16,7 +16,7 @@ entries use it:
   first come at 5 cm and tighten as reaching gets reliable (docs/results/learning_log.md, session 8).
 - ``curriculum=reach_rot_threshold``: delta_reach_rot, 0.8 rad to 0.26 (46 deg to 15 deg) between the palm's
   orientation and the demo's at the reach keyframe. A policy that learnt the reach by the palm's position
-  alone (run S: 31 deg off at the median) completes no reach at 0.26 at once (100 iterations, session 23);
+  alone (run S: 31 deg off at the median) completed none of 1,032 reach segments at 0.26 (154 iterations, session 23);
   the bonus first comes at the orientations it has and tightens as reaching gets reliable.
 
 Evaluation uses ``finish()``: the threshold at ``end``, the precision the task asks for, whatever training got to.

@@ -334,7 +334,8 @@ class ResidualEnv(EnvBase):
         self.c.actuator.load_state_dict({k: v.to(self.device) for k, v in state["actuator"].items()})
         self.c.reset.load_state_dict(state["reset"])
         for k, c in self.c.curricula.items():
-            c.load_state_dict(state["curricula"][k])
+            if k in state["curricula"]:  # a curriculum added on resume (reach_rot_threshold) starts at its start
+                c.load_state_dict(state["curricula"][k])
         self.c.generator.set_state(state["generator"])
 
 

@@ -18,9 +18,9 @@ target moves with the object's position, and with its rotation unless the object
 (any turn about a peg's axis gives the same grasp, and the open-loop prior keeps the demo's).
 
 The palm's orientation is part of the reach because the wrist point alone was met with the hand turned
-away: run S (session 23, docs/results/learning_log.md) completed 26 of 32 randomized reaches 0.66 s into
-the 4-s segment with the open right hand 31 deg (median) off the demo's and its fingertips 146 mm from the
-peg, so the closing fingers of the lift never touched it; the prior alone arrives 3-4 deg off.
+away: run S (docs/results/sync_reach_rot_session23/) completed 30 of 32 randomized reaches 0.76 s into
+the ~4-s segment with the right palm turned 31 deg (median) from the demo's and the left 20 (the prior
+alone arrives 6 and 4 deg off), and in the lift that followed its right hand never touched the peg.
 """
 from __future__ import annotations
 

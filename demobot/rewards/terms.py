@@ -60,7 +60,8 @@ def _event(ctx: RewardContext, name: str) -> torch.Tensor:
 
 @REWARD_TERM.register("reach_bonus")
 class ReachBonus(RewardTerm):
-    """B_reach = 1 if d_h2o < delta_reach."""
+    """B_reach = 1 if d_h2o < delta_reach (in the env it pays on ``segment_success``, so the reach's palm
+    orientation, env.delta_reach_rot, gates it too)."""
 
     def __init__(self, threshold: float = 0.05, **kw):
         super().__init__(**kw)

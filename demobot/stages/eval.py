@@ -51,7 +51,8 @@ def _policy(cfg, env, run_dir: Path):
 
 def _set_thresholds(cfg, env, state) -> None:
     """``eval.thresholds``: ``final`` = every curriculum at its end (the task's precision: delta_goal 2 mm,
-    delta_reach 1 cm); ``trained`` = where the checkpoint's curricula had got to (the start for the prior)."""
+    delta_reach 1 cm, delta_reach_rot 0.26 rad); ``trained`` = where the checkpoint's curricula had got to
+    (the start for the prior)."""
     from demobot.errors import ConfigError
 
     mode = cfg.eval.get("thresholds", "final")

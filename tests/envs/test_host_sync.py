@@ -30,7 +30,7 @@ def test_the_guard_catches_a_sync():
 def test_step_and_masked_reset_do_not_wait_for_the_device(sync_processed):
     # every hand within reach: segments advance (success-gated buffer writes, restarts from the buffer),
     # and a short segment timeout makes worlds fail and reset within a few steps
-    e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=null", "reset.p_init=0.0", "env.segment_timeout=0.05",
+    e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=4.0", "reset.p_init=0.0", "env.segment_timeout=0.05",
                 "env.timeout_pad_s=0.0", n=4)
     td = e.reset()
     td["action"] = torch.zeros(4, e.nu)

@@ -26,7 +26,7 @@ def _state(e) -> dict:
 
 def test_the_step_updates_its_state_in_place(sync_processed):
     # as in test_host_sync: segments advance, worlds fail and reset within a few steps
-    e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=null", "reset.p_init=0.0", "env.segment_timeout=0.2",
+    e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=4.0", "reset.p_init=0.0", "env.segment_timeout=0.2",
                 "env.timeout_pad_s=0.0", "actuator=dc_motor", n=4)
     td = e.reset()
     td["action"] = torch.zeros(4, e.nu)

@@ -74,7 +74,7 @@ def test_no_segment_indexes_the_demo_by_global_time(sync_processed):
 
 
 def test_reaching_a_sub_goal_advances_pays_the_bonus_and_stores_the_state(sync_processed):
-    e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=null", "reset.p_init=0.0")  # every hand is "within reach"
+    e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=4.0", "reset.p_init=0.0")  # every hand is "within reach"
     td = e.reset()
     td["action"] = torch.zeros(2, e.nu)
     out, td = e.step_and_maybe_reset(td)
@@ -89,7 +89,7 @@ def test_reaching_a_sub_goal_advances_pays_the_bonus_and_stores_the_state(sync_p
 
 @pytest.mark.parametrize("terminal", [True, False])
 def test_timeout_fails_the_episode_and_success_gated_reset_resumes_from_the_stored_state(sync_processed, terminal):
-    e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=null", "reset.p_init=0.0", "env.segment_timeout=0.0",
+    e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=4.0", "reset.p_init=0.0", "env.segment_timeout=0.0",
                 "env.timeout_pad_s=0.05", f"env.timeout_terminal={str(terminal).lower()}")
     td = e.reset()
     td["action"] = torch.zeros(2, e.nu)
@@ -257,10 +257,31 @@ def test_the_reach_asks_for_the_demos_palm_orientation_too(sync_processed):
     off = env_for(sync_processed, "env.delta_reach_rot=null", n=1)  # the position alone, as the report's d_h2o
     assert "delta_reach_rot" not in off.thresholds()
     assert e.subgoals.reached(pq, seg, {**off.thresholds(), "delta_reach": 0.05})[0][3]
+    # a palm turned exactly as the target in the frame of a base tilted about a slanted axis: no error (a
+    # composition in the wrong order or the inverse rotation would not give 0 here, as they do at yaw 0)
+    from dataclasses import replace
+
+    from demobot.utils.rotations import quat_mul
+    rd = e.reader.read()
+    tilt = torch.nn.functional.normalize(torch.tensor([0.9, 0.3, 0.2, 0.25]), dim=0).expand(4, 4)
+    turned = replace(rd, quat={**rd.quat, "base": tilt})
+    palm = turned.palm_quat.clone()
+    palm[:, e.subgoals.pairs[1 - p_peg][0]] = quat_mul(tilt, e.subgoals.reach_quat[0, 1 - p_peg].expand(4, 4))
+    errs = e.subgoals.reach_rotation_errors(replace(turned, palm_quat=palm), seg)
+    assert errs[:, 1 - p_peg].max() < 1e-3
     # the curriculum sets it (from 0.8 rad) unless the env turned it off
     assert env_for(sync_processed, "+curriculum=reach_rot_threshold", n=1).thresholds()["delta_reach_rot"] == 0.8
     assert "delta_reach_rot" not in env_for(sync_processed, "+curriculum=reach_rot_threshold",
                                             "env.delta_reach_rot=null", n=1).thresholds()
+
+
+def test_a_run_resumed_with_a_curriculum_it_did_not_have_starts_that_curriculum(sync_processed):
+    before = env_for(sync_processed, n=1)  # a checkpoint of a run without reach_rot_threshold
+    before.reset()
+    after = env_for(sync_processed, "+curriculum=reach_rot_threshold", n=1)
+    after.reset()
+    after.load_state_dict(before.state_dict())
+    assert after.thresholds()["delta_reach_rot"] == pytest.approx(0.8)
 
 
 def test_grasp_region_keeps_the_surface_the_demos_fingertips_held(sync_processed):
