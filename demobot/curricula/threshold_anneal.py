@@ -27,9 +27,14 @@ from demobot.curricula.registry import CURRICULUM
 
 class ThresholdAnneal(Curriculum):
     threshold = ""  # the thresholds() key this entry controls (delta_reach, delta_reach_rot, delta_goal)
+    # each entry's defaults for start, end and metric (a None argument takes them)
+    default_start, default_end, default_metric = 0.0, 0.0, ""
 
-    def __init__(self, start: float, end: float, factor: float = 0.8, promote_at: float = 0.8, metric: str = "",
-                 min_attempts: int = 20):
+    def __init__(self, start: float | None = None, end: float | None = None, factor: float = 0.8,
+                 promote_at: float = 0.8, metric: str | None = None, min_attempts: int = 20):
+        start = self.default_start if start is None else start
+        end = self.default_end if end is None else end
+        metric = self.default_metric if metric is None else metric
         if not (0 < end <= start and 0 < factor < 1):
             raise ValueError(f"{type(self).__name__}: need 0 < end <= start and 0 < factor < 1, "
                              f"got start={start}, end={end}, factor={factor}")
@@ -68,25 +73,16 @@ class ThresholdAnneal(Curriculum):
 @CURRICULUM.register("goal_threshold")
 class GoalThreshold(ThresholdAnneal):
     threshold = "delta_goal"
-
-    def __init__(self, start: float = 0.15, end: float = 0.002, factor: float = 0.8, promote_at: float = 0.8,
-                 metric: str = "goal_success_rate", min_attempts: int = 20):
-        super().__init__(start, end, factor, promote_at, metric, min_attempts)
+    default_start, default_end, default_metric = 0.15, 0.002, "goal_success_rate"
 
 
 @CURRICULUM.register("reach_threshold")
 class ReachThreshold(ThresholdAnneal):
     threshold = "delta_reach"
-
-    def __init__(self, start: float = 0.05, end: float = 0.01, factor: float = 0.8, promote_at: float = 0.8,
-                 metric: str = "reach_success_rate", min_attempts: int = 20):
-        super().__init__(start, end, factor, promote_at, metric, min_attempts)
+    default_start, default_end, default_metric = 0.05, 0.01, "reach_success_rate"
 
 
 @CURRICULUM.register("reach_rot_threshold")
 class ReachRotThreshold(ThresholdAnneal):
     threshold = "delta_reach_rot"
-
-    def __init__(self, start: float = 0.8, end: float = 0.26, factor: float = 0.8, promote_at: float = 0.8,
-                 metric: str = "reach_success_rate", min_attempts: int = 20):
-        super().__init__(start, end, factor, promote_at, metric, min_attempts)
+    default_start, default_end, default_metric = 0.8, 0.26, "reach_success_rate"
