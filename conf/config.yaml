@@ -33,6 +33,7 @@ env:                  # the residual-RL environment (demobot/envs/config.py)
   timeout_terminal: true  # that timeout is a failure: terminated, not bootstrapped (false: truncated)
   delta_reach: 0.01   # m: the palm this close to its reach target (the demo's palm at the reach keyframe, carried with the object)
   delta_reach_rot: 0.26  # rad (15 deg): ... and turned this close to the demo palm's orientation there; null = position only (a wrist in place with the hand turned away met it: learning_log session 23)
+  reach_min_phase: 0.0  # a reach counts only once its segment's clock is past this fraction of the demo's reach (0: any time, the report's)
   delta_lift: 0.05    # m of the object's lowest keypoint above the table
   lift_hold_s: 0.0    # s it must stay that high before grasp_and_lift is met (0: at once, the report's; a toss met it)
   delta_goal: 0.02    # m mean keypoint distance (the goal_threshold curriculum overrides it)
@@ -40,6 +41,7 @@ env:                  # the residual-RL environment (demobot/envs/config.py)
   fall_height: 0.10   # m below the table top: the object left the table
   topple_drop: 0.03   # m: an object's highest keypoint this far below its start before a goal segment = knocked over (failure); null = off
   grasp_region: null  # m: r_grasp to the surface within this of the demo's fingertips at the grasp; null = all (table 2)
+  switch_blend_s: null  # s: after a sub-goal a_demo fades from where it stood into the new segment's demo; null = restarts at once (the report's)
   sync_window_s: 0.5  # B_sync window w
   velocity_feedforward: true  # the actuator's qd_des = the demo's velocity (false: 0, the arms lag the prior)
   cuda_graph: false   # each env step and masked reset replayed as one CUDA graph (CUDA + mujoco_warp; demobot/envs/step_graph.py)

@@ -18,6 +18,10 @@ class EnvConfig:
     # rad: ... and turned this close to the demo palm's orientation there; None: the position alone (a wrist
     # in place with the hand turned away met it: learning_log session 23)
     delta_reach_rot: float | None = 0.26
+    # a reach sub-goal counts only once its segment's clock is past this fraction of the demo's reach: a reach
+    # met seconds before the prior arrives needs an arm residual as large as the way left, which the switch
+    # to the next segment's prior then throws the hand by (learning_log session 24); 0: at any time (the report's)
+    reach_min_phase: float = 0.0
     delta_lift: float = 0.05  # m of the object's lowest keypoint above the table
     # s the object must stay delta_lift up before grasp_and_lift counts as met; 0: the report's instant
     # condition, which an object tossed past 5 cm met at the toss's top (4 of 21 sync align starts, learning_log session 20)
@@ -30,6 +34,10 @@ class EnvConfig:
     # m: r_grasp measures to the object's surface within this of the demo's fingertips at the grasp (the part
     # the person held); None: the whole surface (table 2)
     grasp_region: float | None = None
+    # s over which a_demo blends, after a sub-goal is met, from where the prior stood at that moment into the new
+    # segment's demo (the offset fades linearly); None: it restarts at the segment's first frame at once (the
+    # report's), a jump that throws a hand a reach met early left behind (learning_log session 24)
+    switch_blend_s: float | None = None
     sync_window_s: float = 0.5  # B_sync: both hands' goal events this close in time
     velocity_feedforward: bool = True  # qd_des = the demo's velocity (actuator model eq.); false: qd_des = 0
     cuda_graph: bool = False  # each step and masked reset replayed as one CUDA graph (CUDA only; step_graph.py)
@@ -54,6 +62,10 @@ class EnvConfig:
             raise ConfigError(f"env.topple_drop must be positive or null, got {cfg.topple_drop}")
         if cfg.delta_reach_rot is not None and cfg.delta_reach_rot <= 0:
             raise ConfigError(f"env.delta_reach_rot must be positive or null, got {cfg.delta_reach_rot}")
+        if not 0.0 <= cfg.reach_min_phase <= 1.0:
+            raise ConfigError(f"env.reach_min_phase must be in [0, 1], got {cfg.reach_min_phase}")
+        if cfg.switch_blend_s is not None and cfg.switch_blend_s <= 0:
+            raise ConfigError(f"env.switch_blend_s must be positive or null, got {cfg.switch_blend_s}")
         if cfg.grasp_region is not None and cfg.grasp_region <= 0:
             raise ConfigError(f"env.grasp_region must be positive or null, got {cfg.grasp_region}")
         if cfg.residual_clip is not None and cfg.residual_clip <= 0:

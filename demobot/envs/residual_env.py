@@ -25,7 +25,7 @@ from demobot.envs.prior import MotionPrior
 from demobot.envs.readout import SceneReader
 from demobot.envs.rewards import pair_rewards
 from demobot.envs.step_graph import CapturedCall
-from demobot.envs.subgoals import GOAL, LIFT, SubGoals
+from demobot.envs.subgoals import GOAL, LIFT, REACH, SubGoals
 from demobot.errors import ConfigError
 from demobot.tasks.spec import STAGE_TYPES
 
@@ -67,6 +67,7 @@ class ResidualEnv(EnvBase):
         self.ep_len = torch.zeros(self.n, dtype=torch.long, **z)
         self.success = torch.zeros(self.n, dtype=torch.bool, **z)
         self.top_start = torch.zeros(self.n, len(self.reader.objects), **z)  # each object's highest keypoint at reset
+        self.switch_offset = torch.zeros(self.n, self.nu, **z)  # env.switch_blend_s: a_demo's offset at the last switch
         self.stats = EpisodeStats(list(comps.rewards.terms), dev, self.n)
         # s0: the robots stand at the prior's first frame, so a_demo starts where they are
         comps.reset.set_robot_start(self.reader.qpos_adr, self.prior.q[0])
@@ -116,7 +117,19 @@ class ResidualEnv(EnvBase):
         return self.seg_t if self.cfg.temporal_segments else self.sim.get("time").float()
 
     def demo_action(self, ahead: float = 0.0) -> torch.Tensor:
-        return self.prior.action(self.seg, self._clock() + ahead, self.cfg.temporal_segments)
+        t = self._clock() + ahead
+        a = self.prior.action(self.seg, t, self.cfg.temporal_segments)
+        if self.cfg.switch_blend_s is None or not self.cfg.temporal_segments:
+            return a
+        fade = (1.0 - t / self.cfg.switch_blend_s).clamp(min=0.0).unsqueeze(1)
+        return a + fade * self.switch_offset
+
+    def _blend_switch(self, before: torch.Tensor, advance: torch.Tensor) -> None:
+        """env.switch_blend_s: the worlds of ``advance`` keep a_demo at ``before`` (at a switch the old segment's
+        a_demo at this step's end, at a reset the robot's posture) as an offset to their segment's first frame,
+        which fades out over the blend."""
+        start = self.prior.action(self.seg, torch.zeros_like(self.seg_t), True)
+        self.switch_offset.copy_(torch.where(advance.unsqueeze(1), before - start, self.switch_offset))
 
     def targets(self, residual: torch.Tensor) -> torch.Tensor:
         return self.targets_and_velocity(residual)[0]
@@ -227,6 +240,10 @@ class ResidualEnv(EnvBase):
         self.ep_len.masked_fill_(mask, 0)
         self.success.masked_fill_(mask, False)
         rd = self.reader.read()
+        if self.cfg.switch_blend_s is not None:
+            # a stored state does not carry the prior it was reached under: a_demo starts from the posture the
+            # robot stands in (at s0 that is the prior's first frame: no offset) and fades into the demo
+            self._blend_switch(rd.q, mask)
         self.top_start.copy_(torch.where(mask.unsqueeze(1), self._keypoint_z(rd, torch.amax), self.top_start))
         return rd
 
@@ -240,6 +257,15 @@ class ResidualEnv(EnvBase):
         self.stats.count_step(self.n)  # host bookkeeping: not part of a captured graph
         return TensorDict({"observation": obs, "reward": reward, "done": done, "terminated": terminated,
                            "truncated": truncated}, batch_size=self.batch_size, device=self.device)
+
+    def _after_phase(self, done_seg: torch.Tensor, hit: torch.Tensor, seg: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """(done_seg, hit) with a reach counted only once the segment's clock, at this step's end, is past
+        ``env.reach_min_phase`` of the demo's reach: the prior has (nearly) arrived, so the residual is small."""
+        if self.cfg.reach_min_phase <= 0 or not self.cfg.temporal_segments:
+            return done_seg, hit
+        early = self.seg_t + self.dt < self.cfg.reach_min_phase * self.prior.seg_duration[seg] - 1e-6
+        hit = hit & ~((self.prior.seg_stage[seg] == REACH) & early).unsqueeze(1)
+        return (hit | ~self.subgoals.active[seg]).all(1), hit
 
     def _held(self, done_seg: torch.Tensor, hit: torch.Tensor, seg: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """(done_seg, hit) with a grasp_and_lift condition counted only once it has held ``env.lift_hold_s``
@@ -260,7 +286,7 @@ class ResidualEnv(EnvBase):
         rd = self.reader.read()
         seg, th = self.seg.clone(), self.thresholds()  # this step's segment; self.seg advances in place below
         pq = self.subgoals.quantities(rd, seg)
-        done_seg, hit = self._held(*self.subgoals.reached(pq, seg, th), seg)
+        done_seg, hit = self._held(*self._after_phase(*self.subgoals.reached(pq, seg, th), seg), seg)
         self.seg_t.add_(self.dt)
         t = self._clock()
         self.first_hit.copy_(torch.where(hit & (self.first_hit < 0), t.unsqueeze(1), self.first_hit))
@@ -279,8 +305,11 @@ class ResidualEnv(EnvBase):
         success = done_seg & last & ~fault
         advance = done_seg & ~last & ~fault
         self.c.reset.record_success(self.sim, advance, seg)  # masked: no test of advance.any() on the host
+        before = self.demo_action() if self.cfg.switch_blend_s is not None else None  # the old segment's, at t + dt
         self.seg.add_(advance.long())
         self.seg_t.masked_fill_(advance, 0.0)
+        if before is not None:
+            self._blend_switch(before, advance)
         self.first_hit.masked_fill_(advance.unsqueeze(1), -1.0)
         self.held.masked_fill_(advance.unsqueeze(1), 0.0)
         fell = (self._keypoint_z(rd, torch.amin) < self.subgoals.table_top - self.cfg.fall_height).any(1)
@@ -339,8 +368,10 @@ class ResidualEnv(EnvBase):
         self.c.generator.set_state(state["generator"])
 
 
-# "held" (lift_hold_s) is missing from older checkpoints: it then stays at zero, as at a segment's start
-_EPISODE_FIELDS = ("seg", "seg_t", "start_seg", "first_hit", "held", "ep_return", "ep_len", "success", "top_start")
+# "held" (lift_hold_s) and "switch_offset" (switch_blend_s) are missing from older checkpoints: they then stay
+# at zero, as at a segment's start
+_EPISODE_FIELDS = ("seg", "seg_t", "start_seg", "first_hit", "held", "ep_return", "ep_len", "success", "top_start",
+                   "switch_offset")
 
 
 class EpisodeStats:

@@ -3,6 +3,7 @@
 Checked on CPU MuJoCo with the guard of host_sync_guard.py, which turns every host-syncing torch call
 outside the simulator into an error; on the GPU the same code then issues no synchronisation.
 """
+import pytest
 import torch
 
 from tests.envs.host_sync_guard import HostSync, forbid_host_sync
@@ -27,11 +28,12 @@ def test_the_guard_catches_a_sync():
         torch.as_tensor(x)  # as is a tensor that already is one
 
 
-def test_step_and_masked_reset_do_not_wait_for_the_device(sync_processed):
+@pytest.mark.parametrize("switches", [(), ("env.switch_blend_s=0.1", "env.reach_min_phase=0.01")])
+def test_step_and_masked_reset_do_not_wait_for_the_device(sync_processed, switches):
     # every hand within reach: segments advance (success-gated buffer writes, restarts from the buffer),
     # and a short segment timeout makes worlds fail and reset within a few steps
     e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=4.0", "reset.p_init=0.0", "env.segment_timeout=0.05",
-                "env.timeout_pad_s=0.0", n=4)
+                "env.timeout_pad_s=0.0", *switches, n=4)
     td = e.reset()
     td["action"] = torch.zeros(4, e.nu)
     e._step(td)  # first step outside the guard: the success-gated buffers are allocated once here

@@ -326,3 +326,50 @@ def test_lift_hold_counts_a_lift_only_once_it_has_held(sync_processed, hold_s, s
 def test_lift_hold_must_not_be_negative(sync_processed):
     with pytest.raises(Exception, match="lift_hold_s"):
         env_for(sync_processed, "env.lift_hold_s=-0.1")
+
+
+def test_reach_min_phase_counts_a_reach_only_once_the_prior_has_nearly_arrived(sync_processed):
+    """Every hand is within reach from the start; with reach_min_phase=0.5 the segment completes (and B_reach
+    pays) on the first step whose end is past half the demo's reach, not before."""
+    import math
+
+    e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=4.0", "env.reach_min_phase=0.5")
+    td = e.reset()
+    need = math.ceil(0.5 * float(e.prior.seg_duration[0]) / e.dt - 1e-6)
+    assert need > 2
+    for step in range(1, need + 1):
+        assert e.seg.tolist() == [0, 0], step
+        td["action"] = torch.zeros(2, e.nu)
+        out, td = e.step_and_maybe_reset(td)
+        assert e.stats.pop()["reward/reach_bonus"] == (pytest.approx(100.0) if step == need else 0.0)
+    assert e.seg.tolist() == [1, 1]
+    with pytest.raises(Exception, match="reach_min_phase"):
+        env_for(sync_processed, "env.reach_min_phase=1.5")
+
+
+def test_switch_blend_starts_the_next_segments_prior_where_the_last_one_stood(sync_processed):
+    """The reach completes on the first step, 0.02 s into a ~4 s reach whose prior is far from its keyframe:
+    without the blend a_demo jumps to the lift's first frame; with switch_blend_s=0.2 it goes on from where it
+    stood and is the lift's own demo again 0.2 s later. A world restored from a stored state starts from the
+    posture it stands in."""
+    over = ("env.delta_reach=1.0", "env.delta_reach_rot=4.0", "reset.p_init=0.0")
+    plain, e = env_for(sync_processed, *over), env_for(sync_processed, *over, "env.switch_blend_s=0.2")
+    moved = []
+    for env in (plain, e):
+        td = env.reset()
+        assert env.switch_offset.abs().max() < 1e-6  # s0: the robot stands at the prior's first frame
+        stood = env.prior.action(env.seg, torch.full((2,), env.dt))  # the reach's a_demo at the step's end
+        td["action"] = torch.zeros(2, env.nu)
+        env.step_and_maybe_reset(td)
+        assert env.seg.tolist() == [1, 1]
+        moved.append(float((env.demo_action() - stood).abs().max()))
+    assert moved[0] > 0.1 and moved[1] < 1e-5
+    raw = e.prior.action(e.seg, torch.full((2,), 0.2))
+    e.seg_t.fill_(0.2)
+    assert torch.allclose(e.demo_action(), raw)  # faded out
+    e.seg_t.fill_(0.1)
+    half = e.prior.action(e.seg, torch.full((2,), 0.1)) + 0.5 * e.switch_offset
+    assert torch.allclose(e.demo_action(), half)  # half-way through the fade
+    e.reset_worlds(torch.tensor([True, False]))  # p_init = 0: world 0 from segment 0's stored terminal state
+    assert int(e.seg[0]) == 1
+    assert torch.allclose(e.demo_action()[0], e.reader.read().q[0], atol=1e-5)
