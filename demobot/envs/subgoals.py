@@ -70,9 +70,12 @@ class SubGoals:
         self.prior = prior
         # [S, P, 3] the demo's palm at each keyframe in its object's frame (world axes if axis-symmetric)
         stage = prior.seg_stage.cpu()
-        moved = torch.cumsum((active & (stage != REACH)[:, None]).long(), 0) > 0  # [S, P] moved by segment i
+        moved = torch.cumsum((active & (stage != REACH)[:, None]).long(), 0) > 0  # [S, P] moved by segment i's end
         untouched = torch.cat([torch.ones(1, P, dtype=torch.bool), ~moved[:-1]])  # [S, P] not moved before i
-        offset, quat = demo_reach_poses(scene, prior, self.pairs, untouched)
+        # at segment i's keyframe (its end) an object that segment i moved is where the demo has it then: a lift's
+        # target taken from the object's initial pose put the palm the demo's lift height (10 cm on sync) above
+        # the grasp wherever the object was, and r_reach pulled the hand off the object (learning_log session 24)
+        offset, quat = demo_reach_poses(scene, prior, self.pairs, ~moved)
         self.reach_offset, self.reach_quat = offset.to(device), quat.to(device)
         self.symmetric = [info.object(o).axis_symmetric for _, o in self.pairs]
         # [P] indices into each pair's object surface points that r_grasp measures to (env.grasp_region);
@@ -165,7 +168,7 @@ def demo_reach_poses(scene, prior: MotionPrior, pairs, untouched: torch.Tensor) 
     origin, and its orientation (kinematics only): in the object's frame, or in world axes for an
     axis-symmetric object.
 
-    ``untouched`` [S, P]: the object has not been moved before segment i, so it stands at its initial pose
+    ``untouched`` [S, P]: the object has not been moved by segment i's keyframe, so it stands at its initial pose
     of the scene, which the offset is taken from: the demo's estimate of it at the keyframe is off by the
     object estimator's error, largest where the closing hand occludes it (23 mm on single_one_step's peg,
     more than delta_reach), while the prior's hand went where the person's went.

@@ -373,3 +373,18 @@ def test_switch_blend_starts_the_next_segments_prior_where_the_last_one_stood(sy
     e.reset_worlds(torch.tensor([True, False]))  # p_init = 0: world 0 from segment 0's stored terminal state
     assert int(e.seg[0]) == 1
     assert torch.allclose(e.demo_action()[0], e.reader.read().q[0], atol=1e-5)
+
+
+def test_a_lifts_reach_target_is_the_grasp_held_not_the_grasp_plus_the_lift_height(sync_processed):
+    """The lift segment's keyframe has the object up in the air: its reach target (the demo's palm there relative
+    to the object) is taken at the object's demo pose then, so it is the grasp's, not the lift height above it
+    (taken from the object's initial pose it was: r_reach then pulled the palm off the object on the table)."""
+    e = env_for(sync_processed, n=1)
+    lift = e.prior.labels.index("lift")
+    for p, (_, obj) in enumerate(e.subgoals.pairs):
+        T = e.prior.object_poses[obj]
+        up = float(T[int(e.prior.seg_end[lift])][2, 3] - T[0][2, 3])
+        assert up > 0.03  # the demo lifts it, so the old target was off by that much
+        # the same grasp, up to the object estimator's error at the lift's keyframe (2 cm on this short demo)
+        gap = e.subgoals.reach_offset[lift, p] - e.subgoals.reach_offset[lift - 1, p]
+        assert torch.linalg.norm(gap) < 0.03 and abs(float(gap[2])) < up / 2, obj
