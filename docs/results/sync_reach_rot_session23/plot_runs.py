@@ -38,18 +38,23 @@ def binned(paths):
     return x[keep], reach[keep], lift[keep], beyond[keep]
 
 
-def main() -> None:
-    fig, ax = plt.subplots(1, 3, figsize=(16, 4.2))
-    for name, paths in RUNS.items():
+def plot_row(ax, runs: dict) -> None:
+    """Three axes: reach completed, dense lift reward, means past the clip; ``runs``: name -> (paths, line style)."""
+    for name, (paths, style) in runs.items():
         x, reach, lift, beyond = binned(paths)
         for a, y in zip(ax, (reach, lift, beyond)):
-            a.plot(x, y, marker=".", label=name)
+            a.plot(x, y, style, marker=".", label=name)
     for a, t in zip(ax, ("reach segments completed / ended (%)", "dense lift reward per step",
                          "rollout means past the residual clip (%)")):
         a.set_xlabel("env steps (M)")
         a.set_title(t)
         a.grid(alpha=0.3)
     ax[0].legend(fontsize=7)
+
+
+def main() -> None:
+    fig, ax = plt.subplots(1, 3, figsize=(16, 4.2))
+    plot_row(ax, {name: (paths, "-") for name, paths in RUNS.items()})
     fig.tight_layout()
     fig.savefig(HERE / "runs.png", dpi=110)
 

@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "sync_reach_rot_session23"))
-from plot_runs import binned  # noqa: E402  (session 23's binning)
+from plot_runs import plot_row  # noqa: E402  (session 23's binning and axes)
 
 R23 = HERE.parent / "sync_reach_rot_session23"
 ROWS = [{"R2 (session 23)": ([R23 / "metrics_R2.csv"], "--"),
@@ -30,16 +30,7 @@ ROWS = [{"R2 (session 23)": ([R23 / "metrics_R2.csv"], "--"),
 def main() -> None:
     fig, ax = plt.subplots(2, 3, figsize=(16, 8))
     for row, runs in zip(ax, ROWS):
-        for name, (paths, style) in runs.items():
-            x, reach, lift, beyond = binned(paths)
-            for a, y in zip(row, (reach, lift, beyond)):
-                a.plot(x, y, style, marker=".", label=name)
-        for a, t in zip(row, ("reach segments completed / ended (%)", "dense lift reward per step",
-                              "rollout means past the residual clip (%)")):
-            a.set_xlabel("env steps (M)")
-            a.set_title(t)
-            a.grid(alpha=0.3)
-        row[0].legend(fontsize=7)
+        plot_row(row, runs)
     fig.tight_layout()
     fig.savefig(HERE / "runs.png", dpi=100)
 

@@ -1,9 +1,10 @@
-"""The first 0.24 s after sync's reach -> lift switch, a checkpoint's mean policy (zero-noise env, world 0): the
-right palm and the peg's centre (world, mm), how far the right arm and hand are from their joint targets
-(norms, rad) and the arm's joint speed (rad/s). A palm that rises 10+ cm while the peg stays is the lift's
-reach target pulling it (fixed in af9c074).
+"""Around sync's reach -> lift switch, a checkpoint's mean policy (zero-noise env, world 0). Per control step
+from 0.1 s before the switch: the change of the right arm's a_demo, of its clipped residual and of its executed
+target (norms over the Panda's 7 joints, rad) and the residual's size; after the switch also the right palm and
+the peg's centre (world, mm), how far the right arm and hand are from their targets (rad) and the arm's joint
+speed (rad/s). A palm that rises 10+ cm while the peg stays is the lift's old reach target pulling it (af9c074).
 
-    python docs/results/sync_switch_session24/switch_trace.py <checkpoint.pt> [overrides]
+    python docs/results/sync_switch_session24/switch_trace.py <checkpoint.pt> [overrides, e.g. env.switch_blend_s=0.5]
 """
 import sys
 from pathlib import Path
@@ -16,6 +17,8 @@ for sub in ("sync_lift_session15", "sync_grasp_session11"):
 from lift_trace import make  # noqa: E402
 from policy_io import load_policy  # noqa: E402
 
+BEFORE, AFTER = 5, 12  # control steps shown before and after the switch
+
 
 def main() -> None:
     env, _ = make(".bench/processed_sync", ["scene_file=.bench/train_sync_scene.pkl", *sys.argv[2:]])
@@ -23,25 +26,32 @@ def main() -> None:
     right = env.sim.info.robots[1]
     arm = torch.as_tensor(right.actuator_ids[:right.n_arm])
     hand = torch.as_tensor(right.actuator_ids[right.n_arm:])
-    td, switch = env.reset(), None
+    clip = env.cfg.residual_clip
+    mm = lambda v: [round(1e3 * x) for x in v.tolist()]  # noqa: E731
+    td, lines, prev, switch = env.reset(), [], None, None
     for step in range(1, 500):
         td["action"] = act(td)
-        target = env.targets(td["action"])
+        a_demo, res = env.demo_action()[0], td["action"][0].clamp(-clip, clip)
+        target = env.targets(td["action"])[0]
         nxt = env.step(td)["next"]
-        if switch is None and int(env.seg[0]) == 1:
-            switch = step
-        if switch is not None:
-            r = env.reader.read()
-            mm = lambda v: [round(1e3 * x) for x in v.tolist()]  # noqa: E731
-            print(f"+{(step - switch) * env.dt:.2f} s: right palm {mm(r.palm[0, 1])}, peg {mm(r.com['peg'][0])}; "
-                  f"q - target: arm {float((r.q[0, arm] - target[0, arm]).norm()):.2f}, hand "
-                  f"{float((r.q[0, hand] - target[0, hand]).norm()):.2f}; arm speed {float(r.qd[0, arm].norm()):.1f}")
-            if step - switch >= 12:
-                break
-        if bool(nxt["done"][0]):
-            print("done before the switch" if switch is None else "done")
+        r = env.reader.read()
+        line = (f"segment {int(env.seg[0])}: change of a_demo {(a_demo - prev[0])[arm].norm():.2f}, of the residual "
+                f"{(res - prev[1])[arm].norm():.2f}, |residual| {res[arm].norm():.2f}" if prev is not None else "")
+        if switch is not None or int(env.seg[0]) == 1:
+            switch = switch or step
+            line += (f"; right palm {mm(r.palm[0, 1])}, peg {mm(r.com['peg'][0])}; q - target: arm "
+                     f"{float((r.q[0, arm] - target[arm]).norm()):.2f}, hand {float((r.q[0, hand] - target[hand]).norm()):.2f}; "
+                     f"arm speed {float(r.qd[0, arm].norm()):.1f}")
+        lines.append((step, line))
+        prev = (a_demo, res)
+        if (switch is not None and step - switch >= AFTER) or bool(nxt["done"][0]):
             break
         td = nxt.clone()
+    if switch is None:
+        print("the reach was not met")
+        return
+    for step, line in lines[max(0, switch - 1 - BEFORE):]:
+        print(f"{(step - switch) * env.dt:+.2f} s {line}")
 
 
 if __name__ == "__main__":
