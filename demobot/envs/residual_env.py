@@ -265,7 +265,7 @@ class ResidualEnv(EnvBase):
             return done_seg, hit
         early = self.seg_t + self.dt < self.cfg.reach_min_phase * self.prior.seg_duration[seg] - 1e-6
         hit = hit & ~((self.prior.seg_stage[seg] == REACH) & early).unsqueeze(1)
-        return (hit | ~self.subgoals.active[seg]).all(1), hit
+        return self.subgoals.completed(hit, seg), hit
 
     def _held(self, done_seg: torch.Tensor, hit: torch.Tensor, seg: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """(done_seg, hit) with a grasp_and_lift condition counted only once it has held ``env.lift_hold_s``
@@ -275,7 +275,7 @@ class ResidualEnv(EnvBase):
         self.held.copy_(torch.where(hit, self.held + self.dt, torch.zeros((), device=self.device)))
         lift = (self.prior.seg_stage[seg] == LIFT).unsqueeze(1)
         hit = hit & (~lift | (self.held >= self.cfg.lift_hold_s - 1e-6))
-        return (hit | ~self.subgoals.active[seg]).all(1), hit
+        return self.subgoals.completed(hit, seg), hit
 
     def _step_tensors(self, action: torch.Tensor) -> tuple:
         """The step's work on tensors alone (one CUDA graph with ``env.cuda_graph``)."""

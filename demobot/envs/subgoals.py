@@ -135,9 +135,12 @@ class SubGoals:
             reach = reach & (pq.rot_h2o < thresholds["delta_reach_rot"])
         lift = pq.height > thresholds["delta_lift"]
         goal = pq.d_goal < thresholds["delta_goal"]
-        cond = torch.where(stage == REACH, reach, torch.where(stage == LIFT, lift, goal))
-        active = self.active[seg]
-        return (cond | ~active).all(1), cond & active
+        cond = torch.where(stage == REACH, reach, torch.where(stage == LIFT, lift, goal)) & self.active[seg]
+        return self.completed(cond, seg), cond
+
+    def completed(self, hit: torch.Tensor, seg: torch.Tensor) -> torch.Tensor:
+        """[N] bool: every pair acting in segments ``seg`` meets its condition (``hit`` [N, P])."""
+        return (hit | ~self.active[seg]).all(1)
 
     def dropped(self, pq: PairQuantities, seg: torch.Tensor, drop_height: float, lift_margin: float = 0.03) -> torch.Tensor:
         """[N] bool: in a goal segment whose sub-goal holds an object in the air, that object is on the table."""
