@@ -48,7 +48,8 @@ class ResidualEnv(EnvBase):
         self.subgoals = SubGoals(self.task, comps.scene, self.prior, dev, cfg.grasp_region)
         self.dt = cfg.decimation * float(sim.model.opt.timestep)
         S = self.prior.num_segments
-        self.seg_timeout = cfg.segment_timeout * self.prior.seg_duration.to(dev) + cfg.timeout_pad_s  # [S]
+        self.seg_duration = self.prior.seg_duration.to(dev)  # [S] s; computed once, read every step
+        self.seg_timeout = cfg.segment_timeout * self.seg_duration + cfg.timeout_pad_s  # [S]
         self.episode_timeout = cfg.segment_timeout * self.prior.duration + cfg.timeout_pad_s
         rng = torch.as_tensor(info.joint_range, dtype=torch.float32, device=dev)
         self.q_lo, self.q_hi = rng[:, 0], rng[:, 1]
@@ -164,7 +165,7 @@ class ResidualEnv(EnvBase):
         S = self.prior.num_segments
         onehot = torch.nn.functional.one_hot(self.seg, S).float()
         if self.cfg.temporal_segments:
-            phase = self.seg_t / self.prior.seg_duration.to(self.device)[self.seg]
+            phase = self.seg_t / self.seg_duration[self.seg]
         else:
             onehot = torch.zeros_like(onehot)  # one monolithic trajectory: no segment conditioning
             phase = self.sim.get("time").float() / self.prior.duration
@@ -263,7 +264,7 @@ class ResidualEnv(EnvBase):
         ``env.reach_min_phase`` of the demo's reach: the prior has (nearly) arrived, so the residual is small."""
         if self.cfg.reach_min_phase <= 0 or not self.cfg.temporal_segments:
             return done_seg, hit
-        early = self.seg_t + self.dt < self.cfg.reach_min_phase * self.prior.seg_duration[seg] - 1e-6
+        early = self.seg_t + self.dt < self.cfg.reach_min_phase * self.seg_duration[seg] - 1e-6
         hit = hit & ~((self.prior.seg_stage[seg] == REACH) & early).unsqueeze(1)
         return self.subgoals.completed(hit, seg), hit
 
