@@ -38,6 +38,8 @@ done
 if ! ls .bench/warpcache.txz.part* >/dev/null 2>&1; then
   python3 scripts/warp_cuda_cache.py --scene .bench/train_sync_scene.pkl --processed .bench/processed_sync \
     --out /tmp/warpcache_sm90
-  cp /tmp/warpcache_sm90.txz.part* .bench/
+  # named as benchmarks/gpu_common.sh looks for them (session 25 copied them as warpcache_sm90.*: the first
+  # GPU call found no cache, compiled for minutes and was cut at 600 s before it packed its result)
+  for f in /tmp/warpcache_sm90.txz.part*; do cp "$f" ".bench/warpcache.txz.${f##*.txz.}"; done
 fi
 du -sh .whl/* .bench

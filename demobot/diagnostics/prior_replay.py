@@ -94,10 +94,10 @@ def squeeze_residual(env, held: dict, squeeze: float) -> torch.Tensor:
     return out
 
 
-def hand_forces(env) -> dict:
+def hand_forces(env, world: int = 0) -> dict:
     """"<robot>/<object>" -> (normal, vertical) N: the summed normal force of the robot's contacts with the
-    object it holds, and their net vertical force on it (negative: pushing it down), world 0 of CPU MuJoCo."""
-    m, d, info = env.sim.model, env.sim.datas[0], env.sim.info
+    object it holds, and their net vertical force on it (negative: pushing it down), one world of CPU MuJoCo."""
+    m, d, info = env.sim.model, env.sim.datas[world], env.sim.info
     robot_of = {o.body: env.task.hands.get(o.name) for o in info.objects if env.task.hands.get(o.name)}
     names = {o.body: o.name for o in info.objects}
     out = {f"{r}/{names[b]}": [0.0, 0.0] for b, r in robot_of.items()}
