@@ -1,6 +1,6 @@
-"""scripts/restage_gpu_wheels.sh on a stand-in of ../shared/device/stage.sh's output: the three parts join
-back to the same compressed warp.so, install.sh joins all three, a second run changes nothing, and a run
-stopped while it moved the parts is finished by the next one."""
+"""scripts/restage_gpu_wheels.sh on a stand-in of ../shared/device/stage.sh's output: the four parts join
+back to the same compressed warp.so, install.sh joins all four, an older checkout's three parts are re-cut
+into four, a second run changes nothing, and a run stopped while it moved the parts is finished by the next."""
 import os
 import shutil
 import subprocess
@@ -17,7 +17,7 @@ def _stage(root: Path) -> bytes:
     s1, s2 = root / ".whl" / "s1", root / ".whl" / "s2"
     s1.mkdir(parents=True)
     s2.mkdir()
-    blob = os.urandom(100_003)  # not a multiple of 3: the last part is the short one
+    blob = os.urandom(100_003)  # not a multiple of 4: the last part is the short one
     (s1 / "warp.so.xz.part00").write_bytes(blob[:50_000])
     (s2 / "warp.so.xz.part01").write_bytes(blob[50_000:])
     (s1 / "a-1.0-py3-none-any.whl").write_bytes(b"a")
@@ -34,17 +34,38 @@ def _snapshot(root: Path) -> dict:
     return {str(p.relative_to(root)): p.read_bytes() for p in sorted((root / ".whl").rglob("*")) if p.is_file()}
 
 
-def test_three_parts_join_back_and_install_joins_all(tmp_path):
+def _parts(w: Path) -> list:
+    return [w / "s1" / "warp.so.xz.part00", w / "s1b" / "warp.so.xz.part01", w / "s1c" / "warp.so.xz.part02",
+            w / "s1d" / "warp.so.xz.part03"]
+
+
+def test_four_parts_join_back_and_install_joins_all(tmp_path):
     blob = _stage(tmp_path)
     _run(tmp_path)
     w = tmp_path / ".whl"
-    parts = [w / "s1" / "warp.so.xz.part00", w / "s1b" / "warp.so.xz.part01", w / "s1c" / "warp.so.xz.part02"]
+    parts = _parts(w)
     assert b"".join(p.read_bytes() for p in parts) == blob
-    assert max(p.stat().st_size for p in parts) <= (len(blob) + 2) // 3  # each call carries a third
+    assert max(p.stat().st_size for p in parts) <= (len(blob) + 3) // 4  # each call carries a quarter
     assert sorted(p.name for p in (w / "s1").iterdir()) == ["warp.so.xz.part00"]  # the wheels went to s2
     assert (w / "s2" / "a-1.0-py3-none-any.whl").is_file()
-    assert "part00 warp.so.xz.part01 warp.so.xz.part02 | xz" in (w / "s2" / "install.sh").read_text()
-    assert not (w / "tmp3").exists()
+    assert "part00 warp.so.xz.part01 warp.so.xz.part02 warp.so.xz.part03 | xz" in (w / "s2" / "install.sh").read_text()
+    assert not (w / "tmp4").exists()
+
+
+def test_an_older_checkouts_three_parts_are_recut_into_four(tmp_path):
+    blob = _stage(tmp_path)
+    w = tmp_path / ".whl"
+    # sessions 22-24's layout: thirds in s1, s1b, s1c, the wheels in s2, install.sh joining three
+    third = (len(blob) + 2) // 3
+    (w / "s2" / "warp.so.xz.part01").unlink()
+    (w / "s1" / "a-1.0-py3-none-any.whl").rename(w / "s2" / "a-1.0-py3-none-any.whl")
+    for i, d in enumerate(("s1", "s1b", "s1c")):
+        (w / d).mkdir(exist_ok=True)
+        (w / d / f"warp.so.xz.part0{i}").write_bytes(blob[i * third:(i + 1) * third])
+    (w / "s2" / "install.sh").write_text("set -e\n" + INSTALL_LINE.replace("part01 |", "part01 warp.so.xz.part02 |"))
+    _run(tmp_path)
+    assert b"".join(p.read_bytes() for p in _parts(w)) == blob
+    assert "part02 warp.so.xz.part03 | xz" in (w / "s2" / "install.sh").read_text()
 
 
 def test_second_run_changes_nothing(tmp_path):
@@ -58,18 +79,17 @@ def test_second_run_changes_nothing(tmp_path):
 def test_run_stopped_during_the_moves_is_finished_by_the_next(tmp_path):
     blob = _stage(tmp_path)
     w = tmp_path / ".whl"
-    # the state a stop leaves after the split and the first move: part00 already a third, part01 still a half
-    tmp3 = w / "tmp3"
-    tmp3.mkdir()
-    third = (len(blob) + 2) // 3
-    (w / "s1b").mkdir()  # what the run did before the split
-    (w / "s2" / "warp.so.xz.part01").rename(w / "s1b" / "warp.so.xz.part01")
+    # the state a stop leaves after the split, the old parts' removal and the first move: part00 already a
+    # quarter in s1, the other three still in tmp4
+    quarter = (len(blob) + 3) // 4
+    (w / "s2" / "warp.so.xz.part01").unlink()
     (w / "s1" / "a-1.0-py3-none-any.whl").rename(w / "s2" / "a-1.0-py3-none-any.whl")
-    (w / "s1" / "warp.so.xz.part00").write_bytes(blob[:third])
-    (tmp3 / "warp.so.xz.part01").write_bytes(blob[third:2 * third])
-    (tmp3 / "warp.so.xz.part02").write_bytes(blob[2 * third:])
-    (tmp3 / "complete").touch()
+    (w / "s1" / "warp.so.xz.part00").write_bytes(blob[:quarter])
+    tmp4 = w / "tmp4"
+    tmp4.mkdir()
+    for i in (1, 2, 3):
+        (tmp4 / f"warp.so.xz.part0{i}").write_bytes(blob[i * quarter:(i + 1) * quarter])
+    (tmp4 / "complete").touch()
     _run(tmp_path)
-    parts = [w / "s1" / "warp.so.xz.part00", w / "s1b" / "warp.so.xz.part01", w / "s1c" / "warp.so.xz.part02"]
-    assert b"".join(p.read_bytes() for p in parts) == blob
-    assert not tmp3.exists()
+    assert b"".join(p.read_bytes() for p in _parts(w)) == blob
+    assert not tmp4.exists()
