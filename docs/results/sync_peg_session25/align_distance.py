@@ -3,9 +3,10 @@ noise, the checkpoint's curricula, actions sampled as in training; ZERO_ARMS=1: 
 align, the prior's arms there). Per object, over the worlds that reached the align segment (medians): the
 closest its keypoints came to the goal's (mean keypoint distance, the d_goal of the goal condition, mm) and
 that moment's offset from the goal in world axes (mm); how many worlds had both objects within 15 cm (the goal
-curriculum's start) and within 5 cm at one step; and how the align segments ended.
+curriculum's start) and within 5 cm at one step; and how the align segments ended. ZERO_ARMS=0 or 1 with ONE=1:
+only that robot's arm (0 left, with the base; 1 right, with the peg).
 
-    [W=16] [ZERO_ARMS=1] python docs/results/sync_peg_session25/align_distance.py <checkpoint.pt> [overrides]
+    [W=16] [ZERO_ARMS=1|ZERO_ARMS=0 or 1 with ONE=1] python docs/results/sync_peg_session25/align_distance.py <checkpoint.pt> [overrides]
 """
 import os
 import sys
@@ -33,9 +34,11 @@ def main() -> None:
                                            "scene_file=.bench/train_sync_scene.pkl", *overrides])
     env = make_env(cfg, n, ".bench/processed_sync", reset_cfg={"name": "initial", "pos_noise": 0.0, "rot_noise": 0.0})
     act = load_policy(env, ck, sample=True)
-    if os.environ.get("ZERO_ARMS") == "1":
-        keep = torch.ones(env.nu)
-        for r in env.sim.info.robots:
+    if os.environ.get("ZERO_ARMS"):
+        keep, robots = torch.ones(env.nu), env.sim.info.robots
+        if os.environ.get("ONE") == "1":
+            robots = [robots[int(os.environ["ZERO_ARMS"])]]
+        for r in robots:
             keep[torch.as_tensor(r.actuator_ids[:r.n_arm])] = 0.0
         policy = act
         act = lambda td: policy(td) * torch.where((env.seg == ALIGN).unsqueeze(1), keep, 1.0)  # noqa: E731
