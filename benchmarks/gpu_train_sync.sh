@@ -14,10 +14,15 @@
 set -uo pipefail
 source benchmarks/gpu_common.sh
 PHASE=${PHASE:-1}; N=${N:-4096}; TRAIN_S=${TRAIN_S:-300}; EPISODES=${EPISODES:-512}
-R=/tmp/runs
+R=${RUNS_DIR:-/tmp/runs}  # where the phases run, on the machine
 mkdir -p "$R" "${OUT:-/tmp/out}"
-# results are packed after every step: a command cut off by its time limit still returns what it finished
-pack() { tar czf "${OUT:-/tmp/out}/runs_phase$PHASE.tgz" -C "$R" --exclude='*.pt' . ; }
+# results are packed after every step, and every PACK_EVERY_S (60) s while it trains: a command cut off by its
+# time limit still returns what it finished (session 25 lost a whole call's training that way); written
+# under another name and moved, so a cut never leaves a half-written archive in $OUT
+pack() {
+  tar czf "${OUT:-/tmp/out}/runs_phase$PHASE.tgz.part" -C "$R" --exclude='*.pt' . \
+    && mv "${OUT:-/tmp/out}/runs_phase$PHASE.tgz.part" "${OUT:-/tmp/out}/runs_phase$PHASE.tgz"
+}
 TASK=${TASK:-sync}
 common=(+task=$TASK sim=$SIM device=$DEVICE scene_file=.bench/train_${TASK}_scene.pkl train.processed=.bench/processed_$TASK
         hydra.output_subdir=null ${EXTRA:-})
@@ -39,9 +44,12 @@ elif [ -n "${WARM:-}" ]; then
 else
   echo "PHASE=$PHASE: no $prev on this machine; set WARM to the phase before's policy file" >&2; exit 2
 fi
+( while sleep "${PACK_EVERY_S:-60}"; do pack; done ) &
+packer=$!
 python3 -m demobot "${common[@]}" stage=train train.num_envs="$N" train.iterations=100000 train.time_limit_s="$TRAIN_S" \
   train.checkpoint_every=10 train.keep_checkpoints=1 train.export=false "${from[@]}" \
   hydra.run.dir="$R/train$PHASE" 2>&1 | tail -5
+kill "$packer" 2>/dev/null; wait "$packer" 2>/dev/null
 pack
 ck=$(ls "$R"/train$PHASE/checkpoints/*.pt | tail -1)
 # the full checkpoint (reset buffers of every world) is over the 16 MB a call brings back; its policy is not,
