@@ -8,6 +8,11 @@ world, a hard limit) must hold.
 The residual is the checkpoint's policy (its mean), or Gaussian noise of ``--noise`` rad around the prior.
 ``--delta-reach`` (default 0.2 m) lets episodes of an untrained policy go on past the reach segment, so the
 hands close on the objects (the lift segment's contacts); pass 0.01 for the task's own.
+
+``--time-steps K`` also times the physics from the states each segment reaches: for up to 4 worlds per segment,
+the state at its first control step in that segment, copied and stepped K times by one thread of CPU MuJoCo
+(steps/s per segment, beside the home pose's): whether a contact-rich state (hands closed on the objects) costs
+the solver more than the home pose that `sim_throughput.py` steps from.
 """
 from __future__ import annotations
 
@@ -32,6 +37,7 @@ def main() -> None:
     ap.add_argument("--noise", type=float, default=0.05)
     ap.add_argument("--delta-reach", type=float, default=0.2)
     ap.add_argument("--out", default=None)
+    ap.add_argument("--time-steps", type=int, default=0, help="time K physics steps from each segment's states")
     args = ap.parse_args()
 
     from hydra import compose, initialize_config_dir
@@ -59,11 +65,14 @@ def main() -> None:
         policy = lambda obs: args.noise * torch.randn(obs.shape[0], env.nu, generator=gen)  # noqa: E731
     td = env.reset()
     peaks: dict[int, dict] = {}
+    states: dict[int, list] = {-1: [_copy(env.sim.model, env.sim.datas[0])]}  # -1: the home pose, after the reset
     for _ in range(args.steps):
         seg = env.seg.clone()
         td["action"] = policy(td["observation"])
         _, td = env.step_and_maybe_reset(td)
         for i, d in enumerate(env.sim.datas):
+            if args.time_steps and int(env.seg[i]) != int(seg[i]) and len(states.setdefault(int(env.seg[i]), [])) < 4:
+                states[int(env.seg[i])].append(_copy(env.sim.model, d))
             p = peaks.setdefault(int(seg[i]), {"ncon": 0, "nefc": 0, "steps": 0})
             p["ncon"], p["nefc"] = max(p["ncon"], int(d.ncon)), max(p["nefc"], int(d.nefc))
             p["steps"] += 1
@@ -73,10 +82,41 @@ def main() -> None:
               f"noise {args.noise} rad", "delta_reach": args.delta_reach, "cone": int(env.sim.model.opt.cone),
               "peaks_per_segment": rows, "max_ncon": max(v["ncon"] for v in rows.values()),
               "max_nefc": max(v["nefc"] for v in rows.values())}
+    if args.time_steps:
+        names = {-1: "home pose", **dict(enumerate(labels))}
+        result["cpu_one_thread_steps_per_s"] = {names[k]: _time(env.sim.model, v, args.time_steps)
+                                                for k, v in sorted(states.items()) if v}
     print(json.dumps(result, indent=2))
     if args.out:
         Path(args.out).mkdir(parents=True, exist_ok=True)
         (Path(args.out) / f"contact_peaks_{args.task}.json").write_text(json.dumps(result, indent=2))
+
+
+def _copy(model, data):
+    import mujoco
+
+    out = mujoco.MjData(model)
+    mujoco.mj_copyData(out, model, data)
+    return out
+
+
+def _time(model, datas: list, steps: int) -> dict:
+    """Steps/s of one CPU thread from copies of these states (controls held), with their contacts and rows."""
+    import time
+
+    import mujoco
+
+    rates, ncon, nefc = [], [], []
+    for d in datas:
+        run = _copy(model, d)
+        ncon.append(int(run.ncon))
+        nefc.append(int(run.nefc))
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            mujoco.mj_step(model, run)
+        rates.append(steps / (time.perf_counter() - t0))
+    return {"steps_per_s": round(sum(rates) / len(rates)), "states": len(datas), "ncon_at_start": ncon,
+            "nefc_at_start": nefc}
 
 
 if __name__ == "__main__":
