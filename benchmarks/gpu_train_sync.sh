@@ -19,10 +19,8 @@ mkdir -p "$R" "${OUT:-/tmp/out}"
 # results are packed after every step, and every PACK_EVERY_S (60) s while it trains: a command cut off by its
 # time limit still returns what it finished (session 25 lost a whole call's training that way); written
 # under another name and moved, so a cut never leaves a half-written archive in $OUT
-pack() {
-  tar czf "${OUT:-/tmp/out}/runs_phase$PHASE.tgz.part" -C "$R" --exclude='*.pt' . \
-    && mv "${OUT:-/tmp/out}/runs_phase$PHASE.tgz.part" "${OUT:-/tmp/out}/runs_phase$PHASE.tgz"
-}
+archive="${OUT:-/tmp/out}/runs_phase$PHASE.tgz"
+pack() { tar czf "$archive.part" -C "$R" --exclude='*.pt' . && mv "$archive.part" "$archive"; }
 TASK=${TASK:-sync}
 common=(+task=$TASK sim=$SIM device=$DEVICE scene_file=.bench/train_${TASK}_scene.pkl train.processed=.bench/processed_$TASK
         hydra.output_subdir=null ${EXTRA:-})

@@ -9,12 +9,7 @@ import os
 import sys
 
 import torch
-from hydra import compose, initialize_config_dir
-from policy_io import load_policy
-
-from demobot import plugin_loader
-from demobot.app import CONF_DIR
-from demobot.envs.build import make_env
+from policy_io import load_policy, zero_noise_env
 
 LIFT = 1  # the sync task's segment index of "lift"
 
@@ -22,11 +17,7 @@ LIFT = 1  # the sync task's segment index of "lift"
 def main() -> None:
     ck, overrides = sys.argv[1], sys.argv[2:]
     n, mean = int(os.environ.get("W", "16")), os.environ.get("MEAN") == "1"
-    plugin_loader.load_builtin()
-    with initialize_config_dir(CONF_DIR, version_base="1.3"):
-        cfg = compose("config", overrides=["+task=sync", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0",
-                                           "scene_file=.bench/train_sync_scene.pkl", *overrides])
-    env = make_env(cfg, n, ".bench/processed_sync", reset_cfg={"name": "initial", "pos_noise": 0.0, "rot_noise": 0.0})
+    env = zero_noise_env(n, overrides)
     act = load_policy(env, ck, sample=not mean)
     torch.manual_seed(0)
     objs = env.reader.objects

@@ -1,7 +1,10 @@
-"""A checkpoint's PPO policy and curricula loaded into an env: the action function the scripts here step with."""
+"""A checkpoint's PPO policy and curricula loaded into an env: the action function the scripts here step with;
+and the zero-noise sync env those scripts step."""
 from hydra import compose, initialize_config_dir
 
+from demobot import plugin_loader
 from demobot.app import CONF_DIR
+from demobot.envs.build import make_env
 from demobot.rl.checkpoint import load_checkpoint
 from demobot.rl.ppo import PPO
 from demobot.rl.trainer import ppo_config
@@ -21,3 +24,13 @@ def load_policy(env, checkpoint: str, sample: bool = False):
         if k in saved:
             cur.load_state_dict(saved[k])
     return (lambda td: ppo.act(td.clone())["action"]) if sample else (lambda td: ppo.act_inference(td["observation"]))
+
+
+def zero_noise_env(n: int, overrides: list):
+    """n worlds of CPU MuJoCo on the sync task, every episode from the scene's initial object poses (no
+    reset noise), from .bench's scene and processed demo, with the caller's overrides."""
+    plugin_loader.load_builtin()
+    with initialize_config_dir(CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=["+task=sync", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0",
+                                           "scene_file=.bench/train_sync_scene.pkl", *overrides])
+    return make_env(cfg, n, ".bench/processed_sync", reset_cfg={"name": "initial", "pos_noise": 0.0, "rot_noise": 0.0})

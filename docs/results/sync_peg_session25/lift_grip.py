@@ -16,15 +16,11 @@ import sys
 from pathlib import Path
 
 import torch
-from hydra import compose, initialize_config_dir
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "sync_lift_session15"))
-from policy_io import load_policy  # noqa: E402
+from policy_io import load_policy, zero_noise_env  # noqa: E402
 
-from demobot import plugin_loader  # noqa: E402
-from demobot.app import CONF_DIR  # noqa: E402
 from demobot.diagnostics.prior_replay import hand_forces  # noqa: E402
-from demobot.envs.build import make_env  # noqa: E402
 
 LIFT, AFTER_S = 1, 0.3  # the sync task's lift segment; when after the switch the hand is measured
 PAIRS = {0: "base", 1: "peg"}  # the left hand (robot 0) holds the base, the right the peg
@@ -33,11 +29,7 @@ PAIRS = {0: "base", 1: "peg"}  # the left hand (robot 0) holds the base, the rig
 def main() -> None:
     ck, overrides = sys.argv[1], sys.argv[2:]
     n = int(os.environ.get("W", "16"))
-    plugin_loader.load_builtin()
-    with initialize_config_dir(CONF_DIR, version_base="1.3"):
-        cfg = compose("config", overrides=["+task=sync", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0",
-                                           "scene_file=.bench/train_sync_scene.pkl", *overrides])
-    env = make_env(cfg, n, ".bench/processed_sync", reset_cfg={"name": "initial", "pos_noise": 0.0, "rot_noise": 0.0})
+    env = zero_noise_env(n, overrides)
     act = load_policy(env, ck, sample=os.environ.get("MEAN") != "1")
     if os.environ.get("ZERO") == "1":
         act = lambda td: torch.zeros(n, env.nu)  # noqa: E731
