@@ -75,21 +75,15 @@ def hand_table_penetration(scene, arrays: dict) -> dict:
     return out
 
 
-# Allegro's flexion joints (every finger's joints 1-3, the thumb's 13-15; not the spread 0/4/8 nor the
-# thumb's rotation 12): a positive residual on them closes the hand
-_FLEXION = {f"joint_{k}.0" for k in (1, 2, 3, 5, 6, 7, 9, 10, 11, 13, 14, 15)}
-
-
 def squeeze_residual(env, held: dict, squeeze: float) -> torch.Tensor:
     """[T_frames, nu]: ``squeeze`` rad on the flexion joints of each hand while the demo holds its object."""
     info, task = env.sim.info, env.task
-    names = info.actuator_joint_names()
     out = torch.zeros(len(next(iter(held.values()))), env.nu)
     for obj, frames in held.items():
         robot = task.hands.get(obj)
         if robot is None:
             continue
-        dims = [i for i, n in enumerate(names) if n.startswith(f"{robot}/") and n.split("/", 1)[1] in _FLEXION]
+        dims = info.robot(robot).flexion_actuators().tolist()
         out[torch.as_tensor(frames).nonzero().squeeze(1)[:, None], torch.as_tensor(dims)] = squeeze
     return out
 

@@ -38,6 +38,12 @@ class EnvConfig:
     # segment's demo (the offset fades linearly); None: it restarts at the segment's first frame at once (the
     # report's), a jump that throws a hand a reach met early left behind (learning_log session 24)
     switch_blend_s: float | None = None
+    # rad added to the flexion joints' targets of each hand in the goal segments it acts in (the object held,
+    # carried): a position-controlled hand presses an object only as hard as its target lies inside it, and
+    # the prior's 3.4-mm squeeze (retargeter.contact.offset) that lifts the peg let go of it in the align's
+    # carry in 14 of 16 worlds with the arm on the demo; 0.15 held it in 15 (session 26,
+    # docs/results/sync_align_session26/); None: the prior's targets as they are (the report's)
+    hold_squeeze: float | None = None
     sync_window_s: float = 0.5  # B_sync: both hands' goal events this close in time
     velocity_feedforward: bool = True  # qd_des = the demo's velocity (actuator model eq.); false: qd_des = 0
     cuda_graph: bool = False  # each step and masked reset replayed as one CUDA graph (CUDA only; step_graph.py)
@@ -66,6 +72,8 @@ class EnvConfig:
             raise ConfigError(f"env.reach_min_phase must be in [0, 1], got {cfg.reach_min_phase}")
         if cfg.switch_blend_s is not None and cfg.switch_blend_s <= 0:
             raise ConfigError(f"env.switch_blend_s must be positive or null, got {cfg.switch_blend_s}")
+        if cfg.hold_squeeze is not None and cfg.hold_squeeze <= 0:
+            raise ConfigError(f"env.hold_squeeze must be positive or null, got {cfg.hold_squeeze}")
         if cfg.grasp_region is not None and cfg.grasp_region <= 0:
             raise ConfigError(f"env.grasp_region must be positive or null, got {cfg.grasp_region}")
         if cfg.residual_clip is not None and cfg.residual_clip <= 0:

@@ -55,6 +55,7 @@ class ResidualEnv(EnvBase):
         self.q_lo, self.q_hi = rng[:, 0], rng[:, 1]
         self.hand_dims = [torch.as_tensor(r.actuator_ids[r.n_arm:], dtype=torch.long, device=dev) for r in info.robots]
         self.open_pose = torch.zeros(self.nu, device=dev).clamp(self.q_lo, self.q_hi)
+        self.squeeze = self._squeeze_table(info) if cfg.hold_squeeze is not None else None  # [S, nu] or None
         self.switch_from = None if self.task.switch_segment is None else self.task.switch_segment - 1
         self.sync = "sync" in self.task.bonuses
         # per-world episode state
@@ -132,6 +133,15 @@ class ResidualEnv(EnvBase):
         start = self.prior.action(self.seg, torch.zeros_like(self.seg_t), True)
         self.switch_offset.copy_(torch.where(advance.unsqueeze(1), before - start, self.switch_offset))
 
+    def _squeeze_table(self, info) -> torch.Tensor:
+        """[S, nu]: env.hold_squeeze on the flexion joints of each robot in the goal segments it acts in."""
+        table = torch.zeros(self.prior.num_segments, self.nu)
+        goal = (self.prior.seg_stage == GOAL).cpu()
+        for r, robot in enumerate(info.robots):
+            segs = (goal & self.subgoals.acting[:, r].cpu()).nonzero().flatten()
+            table[segs[:, None], torch.as_tensor(robot.flexion_actuators())[None]] = self.cfg.hold_squeeze
+        return table.to(self.device)
+
     def targets(self, residual: torch.Tensor) -> torch.Tensor:
         return self.targets_and_velocity(residual)[0]
 
@@ -146,7 +156,7 @@ class ResidualEnv(EnvBase):
         clip = self.cfg.residual_clip
         delta = residual if clip is None else residual.clamp(-clip, clip)
         a_demo = self.demo_action()
-        wanted = a_demo + delta
+        wanted = a_demo + delta if self.squeeze is None else a_demo + delta + self.squeeze[self.seg]
         target = torch.minimum(torch.maximum(wanted, self.q_lo), self.q_hi)
         stage = self.prior.seg_stage[self.seg]
         for r, dims in enumerate(self.hand_dims):  # curricula see each robot's stage only where it acts

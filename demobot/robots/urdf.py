@@ -42,6 +42,9 @@ class HandSpec:
     kd: float = 0.1  # Nm s/rad
     armature: float = 0.002  # reflected rotor inertia (kg m^2); keeps the explicit PD stable at 5 ms
     damping: float = 0.01
+    # URDF joints that close the hand for a positive angle (the fingers' flexion, not their spread):
+    # where env.hold_squeeze presses a held object and prior_replay --squeeze closes the hand
+    flexion: tuple[str, ...] = ()
 
 
 ARMS = {
@@ -61,10 +64,12 @@ ARMS = {
 _ALLEGRO_TIPS = ("link_3.0_tip", "link_7.0_tip", "link_11.0_tip", "link_15.0_tip")
 # The Allegro palm frame sits 95 mm above the wrist plate (its palm box spans z in [-0.095, 0]).
 _ALLEGRO_HOME = (0.0, 0.2, 0.2, 0.2) * 3 + (0.6, 0.2, 0.2, 0.2)
+# every finger's joints 1-3 and the thumb's 13-15; not the spread joints 0/4/8 nor the thumb's rotation 12
+_ALLEGRO_FLEXION = tuple(f"joint_{k}.0" for k in (1, 2, 3, 5, 6, 7, 9, 10, 11, 13, 14, 15))
 HANDS = {
     f"allegro_{side}": HandSpec(
         urdf=f"allegro_{side}", root="palm_link", fingertips=_ALLEGRO_TIPS,
-        mount_xyz=(0.0, 0.0, 0.095), mount_rpy=(0.0, 0.0, 0.0), home=_ALLEGRO_HOME,
+        mount_xyz=(0.0, 0.0, 0.095), mount_rpy=(0.0, 0.0, 0.0), home=_ALLEGRO_HOME, flexion=_ALLEGRO_FLEXION,
     )
     for side in ("left", "right")
 }

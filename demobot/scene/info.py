@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
+from demobot.robots.urdf import HANDS
+
 
 def is_collider(model, geom: int) -> bool:
     """The geom takes part in contacts (a visual-only geom has contype = conaffinity = 0)."""
@@ -27,6 +29,12 @@ class RobotInfo:
     palm_body: int
     fingertip_bodies: np.ndarray  # [nf]
     home: np.ndarray  # [nj] joint angles of the home posture
+
+    def flexion_actuators(self) -> np.ndarray:
+        """Actuator ids of the hand joints that close it for a positive angle (``HandSpec.flexion``)."""
+        flex = set(HANDS[self.hand].flexion)
+        return np.array([int(a) for j, a in zip(self.joint_names[self.n_arm:], self.actuator_ids[self.n_arm:])
+                         if j.split("/", 1)[1] in flex], dtype=int)
 
 
 @dataclass

@@ -388,3 +388,30 @@ def test_a_lifts_reach_target_is_the_grasp_held_not_the_grasp_plus_the_lift_heig
         # the same grasp, up to the object estimator's error at the lift's keyframe (2 cm on this short demo)
         gap = e.subgoals.reach_offset[lift, p] - e.subgoals.reach_offset[lift - 1, p]
         assert torch.linalg.norm(gap) < 0.03 and abs(float(gap[2])) < up / 2, obj
+
+
+def test_hold_squeeze_closes_each_hands_flexion_joints_in_goal_segments_only(sync_processed):
+    """env.hold_squeeze=0.15: in the goal segments (align on) each hand's 12 Allegro flexion joints get 0.15 rad
+    more than a_demo + residual, the spread joints and the arms nothing; in the reach and the lift nothing."""
+    plain, e = env_for(sync_processed), env_for(sync_processed, "env.hold_squeeze=0.15")
+    flex = [int(a) for r in e.sim.info.robots for a in r.flexion_actuators()]
+    assert len(flex) == 24 and all(e.joint_names[a].split("/", 1)[1] in
+                                   {f"joint_{k}.0" for k in (1, 2, 3, 5, 6, 7, 9, 10, 11, 13, 14, 15)} for a in flex)
+    zero = torch.zeros(2, e.nu)
+    for env in (plain, e):
+        env.reset()
+    for seg, squeezed in ((0, False), (1, False), (2, True), (4, True)):
+        plain.seg[:], e.seg[:] = seg, seg
+        base, got = plain.targets(zero), e.targets(zero)
+        want = torch.zeros(e.nu)
+        if squeezed:
+            want[flex] = 0.15
+        expect = torch.minimum(torch.maximum(base + want, e.q_lo), e.q_hi)  # the joint range still clamps it
+        assert torch.allclose(got, expect, atol=1e-6), seg
+    assert (e.squeeze[2] > 0).sum() == 24
+
+
+def test_hold_squeeze_must_be_positive(sync_processed):
+    from demobot.errors import ConfigError
+    with pytest.raises(ConfigError, match="env.hold_squeeze"):
+        env_for(sync_processed, "env.hold_squeeze=0")
