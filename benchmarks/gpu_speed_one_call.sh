@@ -18,7 +18,10 @@ prepare_gpu_run "${OUT:-/tmp/out}"
 # segfaulted in session 11, benchmarks/gpu_env_graph_check.sh), then graphed + fused Adam + TF32; the CPU
 # backend on this machine for the ratio (CPU_WORLDS=0 skips it)
 env_graph=(); [ "${ENV_GRAPH:-0}" = 1 ] && env_graph=(--cuda-graph)
+# WARM=<policy.pt> DRIVE_STEPS=K [EXTRA="<the run's overrides>"]: every row from that policy, after K control
+# steps of it, so the rows time the states training steps (contact-rich) rather than s0
+driven=(); [ -n "${WARM:-}" ] && driven=(--warm-start "$WARM" --drive-steps "${DRIVE_STEPS:-300}" --overrides "${EXTRA:-}")
 [ "${TRAIN_S:-240}" -gt 0 ] && timeout "${TRAIN_S:-240}" python3 benchmarks/train_throughput.py --scene .bench/train_sync_scene.pkl \
   --processed .bench/processed_sync --worlds "${TRAIN_WORLDS:-4096,16384}" "${env_graph[@]}" --ppo-graph --fast \
-  --cpu-worlds "${CPU_WORLDS:-64}" \
-  --out "${OUT:-/tmp/out}/train" 2>&1 | tail -20
+  --cpu-worlds "${CPU_WORLDS:-64}" "${driven[@]}" \
+  --out "${OUT:-/tmp/out}/train${WARM:+_driven}" 2>&1 | tail -20

@@ -18,6 +18,11 @@ bitwise reproducible). ``--cpu-worlds 0`` skips the CPU backend. ``--ppo-graph``
 minibatch step as a CUDA graph (``ppo.cuda_graph=true``, demobot/rl/ppo.py). ``--fast``: one more row, the
 PPO graph with Adam's fused kernel and TF32 matrix products (``ppo.fused_adam=true ppo.matmul_precision=high``)
 and the env uncaptured.
+
+``--warm-start <policy.pt> --drive-steps K`` (with ``--overrides`` for the run's own settings): every row starts
+from that policy and first runs it K control steps, so the timings are from the states a training run steps
+(most worlds in the lift and the align, hands closed on the objects) instead of s0, where the worlds stand at
+the prior's first frame; each such row lists the share of worlds in each segment.
 """
 from __future__ import annotations
 
@@ -73,8 +78,23 @@ def graph_check(env, steps: int) -> dict:
             "graphs_captured": env._step_call.captures + env._reset_call.captures}
 
 
+def drive(trainer, steps: int) -> dict:
+    """Step the trainer's policy (sampled, as in training) ``steps`` control steps from where its env stands, so
+    the timings after start from the states a training run steps (hands closed on objects, contact-rich), not
+    from s0; returns the share of worlds in each segment then."""
+    env = trainer.env
+    with torch.no_grad():
+        for _ in range(steps):
+            td = trainer.ppo.act(trainer.td)
+            _, trainer.td = env.step_and_maybe_reset(td)
+    share = torch.bincount(env.seg, minlength=env.prior.num_segments).float() / env.n
+    return dict(zip(env.prior.labels, [round(float(x), 3) for x in share]))
+
+
 def measure(cfg_overrides: list[str], processed: str, n: int, steps: int, iterations: int,
-            check_steps: int = 0) -> dict:
+            check_steps: int = 0, drive_steps: int = 0) -> dict:
+    import tempfile
+
     from hydra import compose, initialize_config_dir
 
     from demobot import plugin_loader
@@ -85,8 +105,27 @@ def measure(cfg_overrides: list[str], processed: str, n: int, steps: int, iterat
     plugin_loader.load_builtin()
     with initialize_config_dir(CONF_DIR, version_base="1.3"):
         cfg = compose("config", overrides=["+task=sync", *cfg_overrides, "train.export=false"])
+    plugin_loader.load_all(cfg.plugins.modules)  # a run's own plug-ins (--overrides; the repo root is on sys.path)
     env = make_env(cfg, n, processed)
     dev = env.device
+    with tempfile.TemporaryDirectory() as tmp:
+        trainer = Trainer(cfg, env, Path(tmp))  # resets the env (and loads train.warm_start, if set)
+        segments = drive(trainer, drive_steps) if drive_steps else None
+        out = _timings(env, trainer, dev, n, steps, iterations, check_steps, policy_actions=bool(drive_steps))
+    if segments is not None:
+        out.update(drive_steps=drive_steps, segment_share=segments)
+    return out
+
+
+def _timings(env, trainer, dev, n: int, steps: int, iterations: int, check_steps: int, policy_actions: bool) -> dict:
+    """Physics, env and training steps/s from where the env stands. The env row's residuals are the policy's
+    (``policy_actions``: the driven rows, so the worlds stay where training has them) or 0.05-rad noise."""
+    def action(td):
+        if policy_actions:
+            with torch.no_grad():
+                return trainer.ppo.act(td)["action"]
+        return 0.05 * torch.randn(n, env.nu, device=dev)
+
     target = env.demo_action()
     control = env.c.actuator.control(target)
     for _ in range(3):  # warm-up: kernel compilation, graph capture
@@ -98,28 +137,25 @@ def measure(cfg_overrides: list[str], processed: str, n: int, steps: int, iterat
     _sync(dev)
     physics = n * steps * env.cfg.decimation / (time.perf_counter() - t0)
 
-    td = env.reset()
+    td = trainer.td
     for _ in range(3):
-        td["action"] = 0.05 * torch.randn(n, env.nu, device=dev)
+        td["action"] = action(td)
         _, td = env.step_and_maybe_reset(td)
     _sync(dev)
     t0 = time.perf_counter()
     for _ in range(steps):
-        td["action"] = 0.05 * torch.randn(n, env.nu, device=dev)
+        td["action"] = action(td)
         _, td = env.step_and_maybe_reset(td)
     _sync(dev)
     env_sps = n * steps / (time.perf_counter() - t0)
+    trainer.td = td
     check = graph_check(env, check_steps) if check_steps and env.cfg.cuda_graph else {}
 
-    import tempfile
-
-    with tempfile.TemporaryDirectory() as tmp:
-        trainer = Trainer(cfg, env, Path(tmp))
-        trainer.run(iterations=1)  # warm-up
-        t0 = time.perf_counter()
-        trainer.run(iterations=1 + iterations)
-        _sync(dev)
-        train_sps = n * trainer.ppo_cfg.num_steps_per_env * iterations / (time.perf_counter() - t0)
+    trainer.run(iterations=trainer.iteration + 1)  # warm-up
+    t0 = time.perf_counter()
+    trainer.run(iterations=trainer.iteration + iterations)
+    _sync(dev)
+    train_sps = n * trainer.ppo_cfg.num_steps_per_env * iterations / (time.perf_counter() - t0)
     return {"worlds": n, "sim": env.sim.name, "device": str(dev), "cuda_graph": bool(env.cfg.cuda_graph),
             "physics_steps_per_s": physics, "env_steps_per_s": env_sps, "train_steps_per_s": train_sps, **check}
 
@@ -140,8 +176,15 @@ def main():
                     help="the second row of each world count also captures the PPO minibatch step (ppo.cuda_graph)")
     ap.add_argument("--fast", action="store_true",
                     help="a last row per world count: PPO graph + fused Adam + TF32, env uncaptured")
+    ap.add_argument("--overrides", default="", help="more Hydra overrides for every row, space-separated "
+                    "(a training run's settings, e.g. its reward plug-ins and curricula)")
+    ap.add_argument("--warm-start", default=None, help="a policy-only checkpoint every row's policy starts from")
+    ap.add_argument("--drive-steps", type=int, default=0,
+                    help="control steps that policy runs before the timings (the states training steps)")
     args = ap.parse_args()
-    common = [f"scene_file={args.scene}"]
+    common = [f"scene_file={args.scene}", *args.overrides.split()]
+    if args.warm_start:
+        common.append(f"train.warm_start={args.warm_start}")
     gpu = "cuda" if torch.cuda.is_available() else "cpu"
     rows = []
     # (env graph, PPO graph) per row: the eager row, then the graphed one
@@ -152,7 +195,8 @@ def main():
         for graph, ppo_graph in modes:
             ppo = fast if ppo_graph == "fast" else [f"ppo.cuda_graph={ppo_graph}"]
             rows.append(measure(common + [f"sim={args.sim}", f"device={gpu}", f"env.cuda_graph={graph}", *ppo],
-                                args.processed, n, args.steps, args.iterations, args.check_steps if graph else 0))
+                                args.processed, n, args.steps, args.iterations, args.check_steps if graph else 0,
+                                args.drive_steps))
             torch.set_float32_matmul_precision("highest")  # the fast row set it for the process
             rows[-1]["ppo_cuda_graph"] = ppo_graph
             if not (graph or ppo_graph):
@@ -164,7 +208,7 @@ def main():
     cpu = None
     if args.cpu_worlds:
         cpu = measure(common + ["sim=mujoco", "device=cpu"], args.processed, args.cpu_worlds,
-                      max(5, args.steps // 5), 1)
+                      max(5, args.steps // 5), 1, drive_steps=args.drive_steps)
         print(json.dumps(cpu), flush=True)
         for r in rows:
             for k in ("physics_steps_per_s", "env_steps_per_s", "train_steps_per_s"):
