@@ -1,0 +1,76 @@
+"""How far sync gets past the lift when the arms follow the prior in the goal segments: W worlds at the demo's
+object poses, the checkpoint's policy (sampled, as in training) until the align, then in every goal segment
+the arms' residuals zeroed (ZERO_ARMS=right: only the right
+arm's, the peg's; ZERO_ARMS=0: none) and, with the override ``env.hold_squeeze=RAD``, the grip
+squeezed. Per goal segment (align, pre_insert, insert): how many worlds entered it and completed it at the
+checkpoint's delta_goal (the goal curriculum's), and the closest each object's keypoints came to that segment's
+goal (mean keypoint distance, mm, median over the worlds that entered).
+
+DELTA_GOAL=M sets the goal curriculum's threshold instead (m; 0.002 is its end, what eval's final thresholds use).
+
+    [W=16] [ZERO_ARMS=0|right] [DELTA_GOAL=0.05] python docs/results/sync_align_session26/goal_segments.py <checkpoint.pt> [overrides]
+"""
+import os
+import sys
+from pathlib import Path
+
+import torch
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "sync_lift_session15"))
+from policy_io import load_policy, zero_noise_env  # noqa: E402
+
+FIRST_GOAL = 2  # sync: reach, lift, then the goal segments align, pre_insert, insert
+
+
+def main() -> None:
+    ck, overrides = sys.argv[1], sys.argv[2:]
+    n = int(os.environ.get("W", "16"))
+    env = zero_noise_env(n, overrides)
+    policy = load_policy(env, ck, sample=True)
+    if os.environ.get("DELTA_GOAL"):  # metres: the goal curriculum set there instead of the checkpoint's
+        from demobot.curricula.threshold_anneal import GoalThreshold
+        for cur in env.c.curricula.values():
+            if isinstance(cur, GoalThreshold):
+                cur.delta = float(os.environ["DELTA_GOAL"])
+    keep, which = torch.ones(env.nu), os.environ.get("ZERO_ARMS", "1")
+    robots = {"1": env.sim.info.robots, "0": [], "right": env.sim.info.robots[1:]}[which]
+    for r in robots:
+        keep[torch.as_tensor(r.actuator_ids[:r.n_arm])] = 0.0
+    S = env.prior.num_segments
+    objs = [o for _, o in env.subgoals.pairs]
+    entered, completed = torch.zeros(S, dtype=torch.long), torch.zeros(S, dtype=torch.long)
+    best = torch.full((S, n, len(objs)), float("inf"))
+    alive = torch.ones(n, dtype=torch.bool)
+    torch.manual_seed(0)
+    td = env.reset()
+    seen = torch.zeros(S, n, dtype=torch.bool)
+    for _ in range(int(env.prior.duration / env.dt * 3)):
+        a = policy(td)
+        td["action"] = torch.where((env.seg >= FIRST_GOAL).unsqueeze(1), a * keep, a)
+        seg = env.seg.clone()
+        nxt = env.step(td)["next"]
+        done = nxt["done"].reshape(-1)
+        was = alive & (seg >= FIRST_GOAL)
+        for s in range(FIRST_GOAL, S):
+            here = was & (seg == s)
+            seen[s] |= here
+            completed[s] += int((here & ((env.seg > s) | (nxt["done"].reshape(-1) & env.success))).sum())
+            if (here & ~done).any():
+                pq = env.subgoals.quantities(env.reader.read(), torch.full_like(env.seg, s))
+                best[s] = torch.where((here & ~done).unsqueeze(1), torch.minimum(best[s], pq.d_goal), best[s])
+        alive &= ~done
+        if not alive.any():
+            break
+        td = nxt.clone()
+    entered = seen.sum(1)
+    th = env.thresholds()["delta_goal"]
+    arms = {"1": "both arms on the prior", "0": "the policy's arms", "right": "the right arm on the prior"}[which]
+    print(f"{ck}: {arms} in the goal segments, delta_goal {1e3 * th:.0f} mm, {' '.join(overrides)}")
+    for s in range(FIRST_GOAL, S):
+        m = seen[s]
+        close = ", ".join(f"{o} {1e3 * float(best[s, m, j].median()):.0f} mm" for j, o in enumerate(objs)) if m.any() else "-"
+        print(f"  {env.prior.labels[s]}: entered {int(entered[s])} of {n}, completed {int(completed[s])}; closest (median) {close}")
+
+
+if __name__ == "__main__":
+    main()
