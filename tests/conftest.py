@@ -50,6 +50,18 @@ def sync_demo(sync_task, tmp_path_factory):
     return short_demo(sync_task, tmp_path_factory.mktemp("d") / "sync")
 
 
+@pytest.fixture(scope="session")
+def async_processed(builtin, tmp_path_factory):
+    """The processed artifact of a short async demo (the sync fixtures' way), for what only async has (a release)."""
+    from demobot.stages.process import run_process
+    from demobot.tasks.registry import TASK
+
+    demo = short_demo(TASK.build(task_config("async")), tmp_path_factory.mktemp("d") / "async")
+    out = tmp_path_factory.mktemp("processed_async")
+    cfg = compose_config("+task=async", f"process.demo_dir={demo.root}", f"process.out_dir={out}")
+    return run_process(cfg, out)["artifact"]
+
+
 def short_demo(task, root):
     """``task``'s synthetic demo with every phase shortened (about 75 frames for sync), rendered to ``root``."""
     from demobot.demo.format import open_demo

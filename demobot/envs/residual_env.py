@@ -134,12 +134,17 @@ class ResidualEnv(EnvBase):
         self.switch_offset.copy_(torch.where(advance.unsqueeze(1), before - start, self.switch_offset))
 
     def _squeeze_table(self, info) -> torch.Tensor:
-        """[S, nu]: env.hold_squeeze on the flexion joints of each robot in the goal segments it acts in."""
+        """[S, nu]: env.hold_squeeze on the flexion joints of each robot in the goal segments where it carries its
+        object: the demo has the object in the air at the segment's start or end (async's release of the placed
+        base is not squeezed, its placing is; a peg inserted into a base on the table is)."""
+        sg = self.subgoals
+        air = sg.in_air(self.cfg.drop_height).cpu()  # [S, P] at each segment's keyframe
+        carried = air | torch.cat([torch.zeros_like(air[:1]), air[:-1]])  # ... or at its start
+        carried &= sg.active.cpu() & (self.prior.seg_stage == GOAL).cpu()[:, None]
         table = torch.zeros(self.prior.num_segments, self.nu)
-        goal = (self.prior.seg_stage == GOAL).cpu()
-        for r, robot in enumerate(info.robots):
-            segs = (goal & self.subgoals.acting[:, r].cpu()).nonzero().flatten()
-            table[segs[:, None], torch.as_tensor(robot.flexion_actuators())[None]] = self.cfg.hold_squeeze
+        for p, (r, _) in enumerate(sg.pairs):
+            segs = carried[:, p].nonzero().flatten()
+            table[segs[:, None], torch.as_tensor(info.robots[r].flexion_actuators())[None]] = self.cfg.hold_squeeze
         return table.to(self.device)
 
     def targets(self, residual: torch.Tensor) -> torch.Tensor:

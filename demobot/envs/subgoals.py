@@ -142,9 +142,13 @@ class SubGoals:
         """[N] bool: every pair acting in segments ``seg`` meets its condition (``hit`` [N, P])."""
         return (hit | ~self.active[seg]).all(1)
 
+    def in_air(self, drop_height: float, lift_margin: float = 0.03) -> torch.Tensor:
+        """[S, P] bool: segment i's sub-goal (its keyframe) has pair p's object in the air."""
+        return self.goal_height > drop_height + lift_margin
+
     def dropped(self, pq: PairQuantities, seg: torch.Tensor, drop_height: float, lift_margin: float = 0.03) -> torch.Tensor:
         """[N] bool: in a goal segment whose sub-goal holds an object in the air, that object is on the table."""
-        in_air = self.goal_height[seg] > drop_height + lift_margin
+        in_air = self.in_air(drop_height, lift_margin)[seg]
         is_goal = (self.prior.seg_stage[seg] == GOAL).unsqueeze(1)
         return (is_goal & in_air & self.active[seg] & (pq.height < drop_height)).any(1)
 

@@ -411,6 +411,19 @@ def test_hold_squeeze_closes_each_hands_flexion_joints_in_goal_segments_only(syn
     assert (e.squeeze[2] > 0).sum() == 24
 
 
+def test_hold_squeeze_leaves_a_release_alone(async_processed):
+    """async: the left hand carries and places the base (squeezed), then releases it on the table (not squeezed:
+    the base is down at that segment's start and end); the right hand's handle segments are squeezed."""
+    cfg = compose_config("+task=async", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0", "env.hold_squeeze=0.15")
+    e = make_env(cfg, 1, async_processed)
+    left, right = (torch.as_tensor(r.flexion_actuators()) for r in e.sim.info.robots)
+    squeezed = {lab: (bool((e.squeeze[i, left] > 0).all()), bool((e.squeeze[i, right] > 0).all()))
+                for i, lab in enumerate(e.prior.labels)}
+    assert squeezed["carry_base"] == squeezed["place_base"] == (True, False)
+    assert squeezed["release_base"] == (False, False) and squeezed["lift_base"] == (False, False)
+    assert all(squeezed[k] == (False, True) for k in ("carry_handle", "align", "pre_insert", "insert"))
+
+
 def test_hold_squeeze_must_be_positive(sync_processed):
     from demobot.errors import ConfigError
     with pytest.raises(ConfigError, match="env.hold_squeeze"):
