@@ -39,10 +39,11 @@ class EnvConfig:
     # report's), a jump that throws a hand a reach met early left behind (learning_log session 24)
     switch_blend_s: float | None = None
     # rad added to the flexion joints' targets of each hand in the goal segments where it carries its object
-    # (in the air at the segment's start or end, so a release on the table is left alone): a position-controlled hand presses an object only as hard as its target lies inside it, and
-    # the prior's 3.4-mm squeeze (retargeter.contact.offset) that lifts the peg let go of it in the align's
-    # carry in 14 of 16 worlds with the arm on the demo; 0.15 held it in 15 (session 26,
-    # docs/results/sync_align_session26/); None: the prior's targets as they are (the report's)
+    # (in the air at the segment's start or end, so a release on the table is left alone): a position-controlled
+    # hand presses an object only as hard as its target lies inside it, and the prior's 3.4-mm squeeze
+    # (retargeter.contact.offset) that lifts sync's peg let go of it in the align's carry in 14 of 16 worlds with
+    # the arm on the demo; 0.15 held it in 16 of 16 (session 26, docs/results/sync_align_session26/);
+    # None: the prior's targets as they are (the report's)
     hold_squeeze: float | None = None
     sync_window_s: float = 0.5  # B_sync: both hands' goal events this close in time
     velocity_feedforward: bool = True  # qd_des = the demo's velocity (actuator model eq.); false: qd_des = 0
