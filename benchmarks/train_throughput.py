@@ -107,19 +107,20 @@ def measure(cfg_overrides: list[str], processed: str, n: int, steps: int, iterat
         cfg = compose("config", overrides=["+task=sync", *cfg_overrides, "train.export=false"])
     plugin_loader.load_all(cfg.plugins.modules)  # a run's own plug-ins (--overrides; the repo root is on sys.path)
     env = make_env(cfg, n, processed)
-    dev = env.device
     with tempfile.TemporaryDirectory() as tmp:
         trainer = Trainer(cfg, env, Path(tmp))  # resets the env (and loads train.warm_start, if set)
         segments = drive(trainer, drive_steps) if drive_steps else None
-        out = _timings(env, trainer, dev, n, steps, iterations, check_steps, policy_actions=bool(drive_steps))
+        out = _timings(trainer, steps, iterations, check_steps, policy_actions=bool(drive_steps))
     if segments is not None:
         out.update(drive_steps=drive_steps, segment_share=segments)
     return out
 
 
-def _timings(env, trainer, dev, n: int, steps: int, iterations: int, check_steps: int, policy_actions: bool) -> dict:
-    """Physics, env and training steps/s from where the env stands. The env row's residuals are the policy's
-    (``policy_actions``: the driven rows, so the worlds stay where training has them) or 0.05-rad noise."""
+def _timings(trainer, steps: int, iterations: int, check_steps: int, policy_actions: bool) -> dict:
+    """Physics, env and training steps/s from where the trainer's env stands. The env row's residuals are the
+    policy's (``policy_actions``: the driven rows, so the worlds stay where training has them) or 0.05-rad noise."""
+    env = trainer.env
+    dev, n = env.device, env.n
     def action(td):
         if policy_actions:
             with torch.no_grad():

@@ -18,7 +18,7 @@ from pathlib import Path
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "sync_lift_session15"))
-from policy_io import load_policy, zero_noise_env  # noqa: E402
+from policy_io import arms_zeroed, gated, load_policy, zero_noise_env  # noqa: E402
 
 ALIGN, RIGHT = 2, 1  # the sync task's align segment; robot 1 holds the peg
 
@@ -34,17 +34,11 @@ def main() -> None:
     act = load_policy(env, ck, sample=True)
     robot = env.sim.info.robots[RIGHT]
     arm = torch.as_tensor(robot.actuator_ids[:robot.n_arm])
-    keep, add = torch.ones(env.nu), torch.zeros(env.nu)
-    if os.environ.get("ZERO_RIGHT"):
-        keep[arm] = 0.0
+    keep, add = arms_zeroed(env, [robot] if os.environ.get("ZERO_RIGHT") else []), torch.zeros(env.nu)
     squeeze = float(os.environ.get("SQUEEZE", "0"))
     if squeeze:  # rad added to the right hand's flexion residual in align (the clip still applies)
         add[torch.as_tensor(robot.flexion_actuators())] = squeeze
-    policy = act
-
-    def act(td):  # one draw of the policy per step, as in training
-        a = policy(td)
-        return torch.where((env.seg == ALIGN).unsqueeze(1), a * keep + add, a)
+    act = gated(act, env, lambda seg: seg == ALIGN, keep, add)
     peg = [o for _, o in env.subgoals.pairs][RIGHT]
     goal = env.prior.goals[peg][ALIGN].mean(0)  # [3]
     rel0 = torch.full((n, 3), float("nan"))

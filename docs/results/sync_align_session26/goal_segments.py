@@ -17,7 +17,7 @@ from pathlib import Path
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "sync_lift_session15"))
-from policy_io import load_policy, zero_noise_env  # noqa: E402
+from policy_io import arms_zeroed, gated, load_policy, zero_noise_env  # noqa: E402
 
 FIRST_GOAL = 2  # sync: reach, lift, then the goal segments align, pre_insert, insert
 
@@ -32,10 +32,9 @@ def main() -> None:
         for cur in env.c.curricula.values():
             if isinstance(cur, GoalThreshold):
                 cur.delta = float(os.environ["DELTA_GOAL"])
-    keep, which = torch.ones(env.nu), os.environ.get("ZERO_ARMS", "1")
+    which = os.environ.get("ZERO_ARMS", "1")
     robots = {"1": env.sim.info.robots, "0": [], "right": env.sim.info.robots[1:]}[which]
-    for r in robots:
-        keep[torch.as_tensor(r.actuator_ids[:r.n_arm])] = 0.0
+    act = gated(policy, env, lambda seg: seg >= FIRST_GOAL, arms_zeroed(env, robots))
     S = env.prior.num_segments
     objs = [o for _, o in env.subgoals.pairs]
     entered, completed = torch.zeros(S, dtype=torch.long), torch.zeros(S, dtype=torch.long)
@@ -45,8 +44,7 @@ def main() -> None:
     td = env.reset()
     seen = torch.zeros(S, n, dtype=torch.bool)
     for _ in range(int(env.prior.duration / env.dt * 3)):
-        a = policy(td)
-        td["action"] = torch.where((env.seg >= FIRST_GOAL).unsqueeze(1), a * keep, a)
+        td["action"] = act(td)
         seg = env.seg.clone()
         nxt = env.step(td)["next"]
         done = nxt["done"].reshape(-1)

@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "sync_lift_session15"))
-from policy_io import load_policy, zero_noise_env  # noqa: E402
+from policy_io import arms_zeroed, gated, load_policy, zero_noise_env  # noqa: E402
 
 ALIGN, RIGHT = 2, 1
 VARIANTS = {"the policy": (False, []), "right arm on the prior": (True, []),
@@ -27,17 +27,13 @@ VARIANTS = {"the policy": (False, []), "right arm on the prior": (True, []),
 def trace(ck: str, zero_right: bool, extra: list, n: int = 16) -> tuple[list, list, list]:
     env = zero_noise_env(n, ["+curriculum=reach_rot_threshold", "env.lift_hold_s=0.25", *extra])
     policy = load_policy(env, ck, sample=True)
-    robot = env.sim.info.robots[RIGHT]
-    keep = torch.ones(env.nu)
-    if zero_right:
-        keep[torch.as_tensor(robot.actuator_ids[:robot.n_arm])] = 0.0
+    act = gated(policy, env, lambda seg: seg == ALIGN, arms_zeroed(env, env.sim.info.robots[RIGHT:RIGHT + zero_right]))
     goal = env.prior.goals["peg"][ALIGN].mean(0)
     t_in, palm_d, goal_d = [], [], []  # per step: the clock and distances of the worlds in align
     torch.manual_seed(0)
     td, alive = env.reset(), torch.ones(n, dtype=torch.bool)
     for _ in range(int(env.prior.duration / env.dt * 3)):
-        a = policy(td)
-        td["action"] = torch.where((env.seg == ALIGN).unsqueeze(1), a * keep, a)
+        td["action"] = act(td)
         was = alive & (env.seg == ALIGN)
         nxt = env.step(td)["next"]
         done = nxt["done"].reshape(-1)

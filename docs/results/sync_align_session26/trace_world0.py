@@ -11,7 +11,7 @@ import numpy as np
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "sync_lift_session15"))
-from policy_io import load_policy, zero_noise_env  # noqa: E402
+from policy_io import arms_zeroed, gated, load_policy, zero_noise_env  # noqa: E402
 
 ALIGN, RIGHT = 2, 1
 
@@ -22,16 +22,14 @@ def main() -> None:
     policy = load_policy(env, ck, sample=True)
     robot = env.sim.info.robots[RIGHT]
     arm = torch.as_tensor(robot.actuator_ids[:robot.n_arm])
-    keep = torch.ones(env.nu)
-    keep[arm] = 0.0
+    act = gated(policy, env, lambda seg: seg == ALIGN, arms_zeroed(env, [robot]))
     hand_base = np.load(".bench/processed_sync/processed.npz")["hand_base_right"][:, :3, 3]
     start, last, fps = int(env.prior.seg_start[ALIGN]), int(env.prior.seg_end[ALIGN]), env.prior.fps
     goal = env.prior.goals["peg"][ALIGN].mean(0)
     torch.manual_seed(0)
     td = env.reset()
     for i in range(int(env.prior.duration / env.dt * 3)):
-        a = policy(td)
-        td["action"] = torch.where((env.seg == ALIGN).unsqueeze(1), a * keep, a)
+        td["action"] = act(td)
         nxt = env.step(td)["next"]
         if int(env.seg[0]) == ALIGN and i % 10 == 0:
             r = env.reader.read()

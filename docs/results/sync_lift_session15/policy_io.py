@@ -1,5 +1,6 @@
 """A checkpoint's PPO policy and curricula loaded into an env: the action function the scripts here step with;
-and the zero-noise sync env those scripts step."""
+the zero-noise sync env those scripts step; and that action function with some residuals zeroed where asked."""
+import torch
 from hydra import compose, initialize_config_dir
 
 from demobot import plugin_loader
@@ -34,3 +35,20 @@ def zero_noise_env(n: int, overrides: list):
         cfg = compose("config", overrides=["+task=sync", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0",
                                            "scene_file=.bench/train_sync_scene.pkl", *overrides])
     return make_env(cfg, n, ".bench/processed_sync", reset_cfg={"name": "initial", "pos_noise": 0.0, "rot_noise": 0.0})
+
+
+def arms_zeroed(env, robots) -> torch.Tensor:
+    """[nu]: 1, and 0 on the arm joints of ``robots`` (scene RobotInfo): the mask that zeroes their arms' residuals."""
+    keep = torch.ones(env.nu)
+    for r in robots:
+        keep[torch.as_tensor(r.actuator_ids[:r.n_arm])] = 0.0
+    return keep
+
+
+def gated(policy, env, in_segment, keep: torch.Tensor, add: torch.Tensor | None = None):
+    """``policy`` with its action times ``keep`` (plus ``add``) in the worlds where ``in_segment(env.seg)`` holds;
+    one draw of the policy per step, as in training."""
+    def act(td):
+        a = policy(td)
+        return torch.where(in_segment(env.seg).unsqueeze(1), a * keep if add is None else a * keep + add, a)
+    return act

@@ -15,7 +15,7 @@ from pathlib import Path
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "sync_lift_session15"))
-from policy_io import load_policy, zero_noise_env  # noqa: E402
+from policy_io import arms_zeroed, gated, load_policy, zero_noise_env  # noqa: E402
 
 ALIGN = 2  # the sync task's align segment
 
@@ -26,13 +26,10 @@ def main() -> None:
     env = zero_noise_env(n, overrides)
     act = load_policy(env, ck, sample=True)
     if os.environ.get("ZERO_ARMS"):
-        keep, robots = torch.ones(env.nu), env.sim.info.robots
+        robots = env.sim.info.robots
         if os.environ.get("ONE") == "1":
             robots = [robots[int(os.environ["ZERO_ARMS"])]]
-        for r in robots:
-            keep[torch.as_tensor(r.actuator_ids[:r.n_arm])] = 0.0
-        policy = act
-        act = lambda td: policy(td) * torch.where((env.seg == ALIGN).unsqueeze(1), keep, 1.0)  # noqa: E731
+        act = gated(act, env, lambda seg: seg == ALIGN, arms_zeroed(env, robots))
     objs = [o for _, o in env.subgoals.pairs]
     P = len(objs)
     best = torch.full((n, P), float("inf"))
