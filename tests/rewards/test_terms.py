@@ -57,6 +57,22 @@ def test_scale_and_stage_gating(ctx, builtin):
         build("reach", stages=["flying"])
 
 
+def test_goal_coarse_is_the_goal_term_with_a_slope_far_from_the_goal(ctx, builtin):
+    """conf/reward_term/goal_coarse.yaml composes beside the report's goal term; 45 cm off, table 2's std 0.1 gives
+    ~3e-4, the coarse term's 0.4 gives 1 - tanh(1.125) = 0.19 (x5 in the goal stage only)."""
+    from hydra import compose, initialize_config_dir
+
+    from demobot.app import CONF_DIR
+
+    with initialize_config_dir(CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=["+task=sync", "+reward_term=goal_coarse"])
+    assert {"goal", "goal_coarse"} <= set(cfg.reward_term)
+    coarse, goal = REWARD_TERM.build(cfg.reward_term.goal_coarse), REWARD_TERM.build(cfg.reward_term.goal)
+    ctx.goal_keypoints = ctx.object_keypoints + torch.tensor([0.45, 0.0, 0.0])
+    assert torch.allclose(coarse(ctx), torch.tensor([0.0, 5 * (1 - math.tanh(0.45 / 0.4))]))
+    assert float(goal(ctx)[1]) < 15 * 3e-4 < float(coarse(ctx)[1]) / 100
+
+
 def test_bonuses_pay_only_on_the_completing_step(ctx, builtin):
     ctx.events["segment_success"] = torch.tensor([True, False])  # world 1 is inside the threshold, not done
     assert build("goal_bonus", threshold=0.2).value(ctx).tolist() == [1.0, 0.0]

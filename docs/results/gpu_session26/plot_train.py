@@ -20,9 +20,10 @@ COLS = {"grasp_and_lift_success_rate": "lift completed / ended", "reward/goal": 
         "subgoals_reached": "sub-goals per ended episode (of 5)", "ppo/beyond_bound": "action means past the clip"}
 
 
-def main() -> None:
+def plot(runs: dict, out: Path) -> None:
+    """one panel per COLS column, one line per run (name -> metrics.csv), against the run's env steps"""
     fig, ax = plt.subplots(1, len(COLS), figsize=(18, 4))
-    for name, path in RUNS.items():
+    for name, path in runs.items():
         rows = list(csv.DictReader(open(path)))
         x = [float(r["env_steps"]) / 1e6 for r in rows]
         for a, (c, title) in zip(ax, COLS.items()):
@@ -32,7 +33,11 @@ def main() -> None:
             a.grid(alpha=0.3)
     ax[0].legend()
     fig.tight_layout()
-    fig.savefig(HERE / "train.png", dpi=90)
+    fig.savefig(out, dpi=90)
+
+
+def main() -> None:
+    plot(RUNS, HERE / "train.png")
 
 
 if __name__ == "__main__":

@@ -1,15 +1,15 @@
 """Why the peg ends low in sync's align: arm tracking or the peg slipping in the hand. Over W worlds (zero
 initial-pose noise, the checkpoint's curricula, actions sampled as in training; ZERO_RIGHT=1: the right arm's
-residual zeroed in align, so the right arm is commanded the demo's joints there), per world in align, at its
-first step and at the step the peg came closest to its goal (medians over worlds); SQUEEZE=RAD adds RAD to the right
-hand's flexion residual in align:
+residual zeroed in align, so the right arm is commanded the demo's joints there; RIGHT_SCALE=A scales it by A
+instead), per world in align, at its first step and at the step the peg came closest to its goal (medians over
+worlds); SQUEEZE=RAD adds RAD to the right hand's flexion residual in align:
 
 - the right arm's joint tracking error, max over its joints of |q - a_demo| and of |q - commanded| (rad);
 - the peg's centre relative to the right palm (world axes, mm), and how far that moved since the align began:
   a hand that holds the peg keeps it; a peg sliding in the pinch changes it;
 - the peg centre's offset from its align goal there (mm).
 
-    [W=16] [ZERO_RIGHT=1] python docs/results/sync_align_session26/align_track.py <checkpoint.pt> [overrides]
+    [W=16] [ZERO_RIGHT=1 | RIGHT_SCALE=A] python docs/results/sync_align_session26/align_track.py <checkpoint.pt> [overrides]
 """
 import os
 import sys
@@ -34,7 +34,10 @@ def main() -> None:
     act = load_policy(env, ck, sample=True)
     robot = env.sim.info.robots[RIGHT]
     arm = torch.as_tensor(robot.actuator_ids[:robot.n_arm])
-    keep, add = arms_zeroed(env, [robot] if os.environ.get("ZERO_RIGHT") else []), torch.zeros(env.nu)
+    # RIGHT_SCALE=A: the right arm's residual times A in align (ZERO_RIGHT=1 is A = 0), the path between the
+    # policy's arm (1) and the demo's joints (0)
+    scale = 0.0 if os.environ.get("ZERO_RIGHT") else float(os.environ.get("RIGHT_SCALE", "1"))
+    keep, add = 1 - (1 - scale) * (1 - arms_zeroed(env, [robot])), torch.zeros(env.nu)
     squeeze = float(os.environ.get("SQUEEZE", "0"))
     if squeeze:  # rad added to the right hand's flexion residual in align (the clip still applies)
         add[torch.as_tensor(robot.flexion_actuators())] = squeeze
@@ -80,7 +83,7 @@ def main() -> None:
             break
         td = nxt.clone()
     seen = ~rel0[:, 0].isnan()
-    print(f"{ck} ({'right arm zeroed in align' if os.environ.get('ZERO_RIGHT') else 'the policy'}): "
+    print(f"{ck} (right arm's residual x{scale:g} in align): "
           f"{int(seen.sum())} of {n} worlds in align, squeeze {squeeze} rad; align segments {ends}; "
           f"the peg left the hand in {int(lost[seen].sum())}")
     print(f"  peg centre at its closest to the goal, offset (x, y, z) {med(peg_best[seen])} mm, "

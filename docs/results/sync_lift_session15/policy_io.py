@@ -11,9 +11,9 @@ from demobot.rl.ppo import PPO
 from demobot.rl.trainer import ppo_config
 
 
-def load_policy(env, checkpoint: str, sample: bool = False):
-    """td -> action [N, nu]: the mean (or, ``sample``, a draw as in training) of the checkpoint's policy; the
-    env's curricula are set to the checkpoint's (the thresholds it trained at)."""
+def load_ppo(env, checkpoint: str) -> PPO:
+    """The checkpoint's PPO (eval mode) for ``env``; the env's curricula are set to the checkpoint's (the
+    thresholds it trained at)."""
     with initialize_config_dir(CONF_DIR, version_base="1.3"):
         cfg = compose("config", overrides=["+task=sync"])
     state = load_checkpoint(checkpoint)
@@ -24,6 +24,12 @@ def load_policy(env, checkpoint: str, sample: bool = False):
     for k, cur in env.c.curricula.items():
         if k in saved:
             cur.load_state_dict(saved[k])
+    return ppo
+
+
+def load_policy(env, checkpoint: str, sample: bool = False):
+    """td -> action [N, nu]: the mean (or, ``sample``, a draw as in training) of the checkpoint's policy (load_ppo)."""
+    ppo = load_ppo(env, checkpoint)
     return (lambda td: ppo.act(td.clone())["action"]) if sample else (lambda td: ppo.act_inference(td["observation"]))
 
 
