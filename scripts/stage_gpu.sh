@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Everything a GPU session carries that git does not, rebuilt in a fresh checkout (about 12 minutes on the
-# 2-core CPU machine; each part is skipped when already there):
+# Everything a GPU session carries that git does not, rebuilt in a fresh checkout (about 20 minutes on the
+# 2-core CPU machine, 694 s of it Warp's sm_90 kernels in session 27; each part is skipped when already there):
 #   .whl/s1, .whl/s1b, .whl/s1c, .whl/s1d, .whl/s2   the staged wheels (../shared/device/stage.sh, re-split by restage_gpu_wheels.sh)
 #   .whl/s3                      tqdm (the GPU machine has none)
 #   .bench/sync_scene.pkl, .bench/train_sync_scene.pkl   the sync scene, no URDF assets needed there
