@@ -37,7 +37,7 @@ def main() -> None:
     # RIGHT_SCALE=A: the right arm's residual times A in align (ZERO_RIGHT=1 is A = 0), the path between the
     # policy's arm (1) and the demo's joints (0)
     scale = 0.0 if os.environ.get("ZERO_RIGHT") else float(os.environ.get("RIGHT_SCALE", "1"))
-    keep, add = 1 - (1 - scale) * (1 - arms_zeroed(env, [robot])), torch.zeros(env.nu)
+    keep, add = arms_zeroed(env, [robot], scale), torch.zeros(env.nu)
     squeeze = float(os.environ.get("SQUEEZE", "0"))
     if squeeze:  # rad added to the right hand's flexion residual in align (the clip still applies)
         add[torch.as_tensor(robot.flexion_actuators())] = squeeze

@@ -43,11 +43,12 @@ def zero_noise_env(n: int, overrides: list):
     return make_env(cfg, n, ".bench/processed_sync", reset_cfg={"name": "initial", "pos_noise": 0.0, "rot_noise": 0.0})
 
 
-def arms_zeroed(env, robots) -> torch.Tensor:
-    """[nu]: 1, and 0 on the arm joints of ``robots`` (scene RobotInfo): the mask that zeroes their arms' residuals."""
+def arms_zeroed(env, robots, scale: float = 0.0) -> torch.Tensor:
+    """[nu]: 1, and ``scale`` on the arm joints of ``robots`` (scene RobotInfo): the mask that zeroes (or scales)
+    their arms' residuals."""
     keep = torch.ones(env.nu)
     for r in robots:
-        keep[torch.as_tensor(r.actuator_ids[:r.n_arm])] = 0.0
+        keep[torch.as_tensor(r.actuator_ids[:r.n_arm])] = scale
     return keep
 
 
