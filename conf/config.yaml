@@ -57,6 +57,8 @@ train:                # stage `train`: residual PPO (demobot/rl/trainer.py)
   resume: null        # a checkpoint file, a run folder, or auto (the newest of this task/ablation/seed)
   warm_start: null    # a policy-only checkpoint (scripts/policy_checkpoint.py): go on from its policy, optimizer,
                       # curricula and counters with fresh worlds (a run moved to another machine)
+  warm_start_fresh_curricula: []  # curricula (by config name, e.g. [goal_threshold]) a warm start leaves at their
+                      # configured start instead of the checkpoint's state: re-open a threshold the policy stalled at
   resume_search:      # where resume=auto looks (relative to the working directory)
     - outputs/${oc.select:task.task_name,no_task}/${hydra:runtime.choices.ablation}/seed${seed}/*
     - outputs/multirun/*/${oc.select:task.task_name,no_task}/${hydra:runtime.choices.ablation}/seed${seed}

@@ -8,3 +8,4 @@ goal_threshold:
   promote_at: 0.8
   metric: goal_success_rate   # per iteration: goal segments completed / attempted (demobot/envs)
   min_attempts: 20   # pool iterations until this many segments ended before deciding
+  demote_at: null     # loosen by 1/factor (to start at most) when the pooled rate falls below this; null: only tighten (the report's)

@@ -19,6 +19,13 @@ entries use it:
   alone (run S: 31 deg off at the median) completed none of 1,032 reach segments at 0.26 (154 iterations, session 23);
   the bonus first comes at the orientations it has and tightens as reaching gets reliable.
 
+With ``demote_at`` set, the threshold also loosens by ``1 / factor`` (back up to ``start`` at most) each time
+the pooled rate falls below it: it then tracks the frontier of what the policy completes, instead of jumping
+past it on a run of successes at a loose start and staying there. Sync's align, re-opened at 50 cm for a policy
+whose peg stalled 36-45 cm off (session 28), completed 246 of 251 segments in the first iterations, tightened
+0.5 -> 0.4 -> 0.32 in two decisions and then completed none (docs/results/sync_align_session28/). Off
+(``None``) by default: the report's anneal only tightens.
+
 Evaluation uses ``finish()``: the threshold at ``end``, the precision the task asks for, whatever training got to.
 """
 from demobot.curricula.base import Curriculum
@@ -31,14 +38,19 @@ class ThresholdAnneal(Curriculum):
     default_start, default_end, default_metric = 0.0, 0.0, ""
 
     def __init__(self, start: float | None = None, end: float | None = None, factor: float = 0.8,
-                 promote_at: float = 0.8, metric: str | None = None, min_attempts: int = 20):
+                 promote_at: float = 0.8, metric: str | None = None, min_attempts: int = 20,
+                 demote_at: float | None = None):
         start = self.default_start if start is None else start
         end = self.default_end if end is None else end
         metric = self.default_metric if metric is None else metric
         if not (0 < end <= start and 0 < factor < 1):
             raise ValueError(f"{type(self).__name__}: need 0 < end <= start and 0 < factor < 1, "
                              f"got start={start}, end={end}, factor={factor}")
+        if demote_at is not None and not 0 <= demote_at < promote_at:
+            raise ValueError(f"{type(self).__name__}: need 0 <= demote_at < promote_at, got demote_at={demote_at}, "
+                             f"promote_at={promote_at}")
         self.start, self.end, self.factor, self.promote_at, self.metric = start, end, factor, promote_at, metric
+        self.demote_at = demote_at
         self.min_attempts = int(min_attempts)
         self.attempts_key = metric.removesuffix("success_rate") + "attempts"  # reach_success_rate -> reach_attempts
         self.delta = float(start)
@@ -52,8 +64,11 @@ class ThresholdAnneal(Curriculum):
             self.pool_ok, self.pool_n = self.pool_ok + rate * float(n), self.pool_n + float(n)
             if self.pool_n < self.min_attempts:
                 return
-        if self.pool_ok / self.pool_n >= self.promote_at:
+        rate = self.pool_ok / self.pool_n
+        if rate >= self.promote_at:
             self.delta = max(self.end, self.delta * self.factor)
+        elif self.demote_at is not None and rate < self.demote_at:
+            self.delta = min(self.start, self.delta / self.factor)
         self.pool_ok, self.pool_n = 0.0, 0.0
 
     def finish(self) -> None:

@@ -118,14 +118,23 @@ class Trainer:
         """Continue a run elsewhere from its policy-only checkpoint: what it learnt and where its curricula
         stood, counters included (the metrics go on from its iteration); the worlds start afresh and the
         success-gated reset's buffers refill, so this is not the bit-identical resume of ``load_state``."""
+        from demobot.errors import ConfigError
+
+        fresh = list(self.tcfg.get("warm_start_fresh_curricula") or [])
+        unknown = sorted(set(fresh) - set(self.env.c.curricula))
+        if unknown:
+            raise ConfigError(f"train.warm_start_fresh_curricula: {unknown} not among this run's curricula "
+                              f"{sorted(self.env.c.curricula)}")
         state = load_checkpoint(path, map_location="cpu")
         self._load_learner(state, path)
         curricula = state.get("env", {}).get("curricula", {})
         for k, cur in self.env.c.curricula.items():
-            if k in curricula:
+            # a fresh one starts at its configured start: a threshold re-opened where the policy stalled
+            # (sync's align at 15 cm with the peg 36-45 cm off, docs/results/sync_align_session28/)
+            if k in curricula and k not in fresh:
                 cur.load_state_dict(curricula[k])
-        log.info("warm start from %s (iteration %d, %d env steps; fresh worlds)", path, self.iteration,
-                 self.env_steps)
+        log.info("warm start from %s (iteration %d, %d env steps; fresh worlds%s)", path, self.iteration,
+                 self.env_steps, f"; curricula at their start: {fresh}" if fresh else "")
 
     def load_state(self, state: dict) -> None:
         from demobot.rl.checkpoint import CheckpointError

@@ -46,6 +46,26 @@ def test_reach_rot_threshold_anneals_the_palm_orientation_to_env_default():
     assert c.thresholds()["delta_reach_rot"] == pytest.approx(0.26)
 
 
+def test_goal_threshold_with_demote_at_loosens_back_to_the_frontier_but_not_past_start():
+    c = GoalThreshold(start=0.5, end=0.002, factor=0.8, promote_at=0.8, demote_at=0.2, min_attempts=20)
+    c.update({"goal_success_rate": 0.98, "goal_attempts": 251})  # the loose start: nearly all complete
+    c.update({"goal_success_rate": 0.9, "goal_attempts": 120})
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.32)
+    c.update({"goal_success_rate": 0.0, "goal_attempts": 111})  # past the frontier: none complete
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.4)
+    c.update({"goal_success_rate": 0.5, "goal_attempts": 100})  # between demote_at and promote_at: it stays
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.4)
+    for _ in range(3):
+        c.update({"goal_success_rate": 0.0, "goal_attempts": 100})
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.5)  # never looser than its start
+    off = GoalThreshold(start=0.5, factor=0.8)  # demote_at off (the report's): a failure never loosens it
+    off.update({"goal_success_rate": 0.9, "goal_attempts": 20})
+    off.update({"goal_success_rate": 0.0, "goal_attempts": 20})
+    assert off.thresholds()["delta_goal"] == pytest.approx(0.4)
+    with pytest.raises(ValueError, match="demote_at"):
+        GoalThreshold(promote_at=0.8, demote_at=0.8)
+
+
 def test_threshold_anneal_rejects_a_schedule_that_grows():
     with pytest.raises(ValueError, match="ReachThreshold"):
         ReachThreshold(start=0.01, end=0.05)

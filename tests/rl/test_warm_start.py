@@ -1,9 +1,11 @@
 """A run continued on another machine from its policy-only checkpoint (train.warm_start) goes on from the
-saved optimizer, curricula and counters with fresh worlds; giving both it and train.resume is an error."""
+saved optimizer, curricula and counters with fresh worlds, but for the curricula named in
+train.warm_start_fresh_curricula, which start at their configured start; giving both it and train.resume is
+an error."""
 import subprocess
 import sys
 
-from demobot.rl.checkpoint import load_checkpoint
+from demobot.rl.checkpoint import load_checkpoint, save_checkpoint
 from tests.rl.test_resume import ROOT, _rows, _train
 
 
@@ -37,6 +39,25 @@ def test_warm_start_continues_optimizer_curricula_and_counters(sync_processed, t
     assert saved.keys() == again.keys() and saved  # every curriculum came across
 
 
+def _goal_delta(ckpt) -> float:
+    return load_checkpoint(ckpt)["env"]["curricula"]["goal_threshold"]["delta"]
+
+
+def test_warm_start_fresh_curricula_restart_at_their_configured_start(sync_processed, tmp_path):
+    _train(sync_processed, tmp_path / "first", "train.iterations=1")
+    slim = _policy_file(tmp_path / "first", 1, tmp_path / "policy.pt")
+    state = load_checkpoint(slim)
+    state["env"]["curricula"]["goal_threshold"]["delta"] = 0.05  # as if the curriculum had tightened to 5 cm
+    save_checkpoint(slim, state)
+    # two worlds end no goal segment in one iteration, so neither threshold moves after the warm start
+    _train(sync_processed, tmp_path / "kept", "train.iterations=2", f"train.warm_start={slim}",
+           "curriculum.goal_threshold.start=0.4")
+    assert _goal_delta(tmp_path / "kept/checkpoints/ckpt_000002.pt") == 0.05
+    _train(sync_processed, tmp_path / "fresh", "train.iterations=2", f"train.warm_start={slim}",
+           "curriculum.goal_threshold.start=0.4", "train.warm_start_fresh_curricula=[goal_threshold]")
+    assert _goal_delta(tmp_path / "fresh/checkpoints/ckpt_000002.pt") == 0.4
+
+
 def test_resume_and_warm_start_together_is_a_one_line_error(sync_processed, tmp_path):
     _train(sync_processed, tmp_path / "first", "train.iterations=1")
     slim = _policy_file(tmp_path / "first", 1, tmp_path / "policy.pt")
@@ -53,3 +74,6 @@ def test_resume_and_warm_start_together_is_a_one_line_error(sync_processed, tmp_
     assert last.startswith("demobot: error:") and "train.warm_start" in last
     # and a policy-only file given to train.resume says what to do instead
     assert "train.warm_start=<file>" in last_error_line(f"train.resume={slim}")
+    # a fresh curriculum the run does not have is named in the error
+    last = last_error_line(f"train.warm_start={slim}", "train.warm_start_fresh_curricula=[goal_treshold]")
+    assert "train.warm_start_fresh_curricula" in last and "goal_treshold" in last

@@ -13,8 +13,11 @@ plot26 = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(plot26)
 
 
+RUNS = {**plot26.RUNS, "session 27 (H200, squeeze)": HERE / "train" / "metrics.csv"}  # session 28's plot adds to it
+
+
 def main() -> None:
-    plot26.plot({**plot26.RUNS, "session 27 (H200, squeeze)": HERE / "train" / "metrics.csv"}, HERE / "train.png")
+    plot26.plot(RUNS, HERE / "train.png")
 
 
 if __name__ == "__main__":
