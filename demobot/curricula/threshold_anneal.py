@@ -64,10 +64,10 @@ class ThresholdAnneal(Curriculum):
             self.pool_ok, self.pool_n = self.pool_ok + rate * float(n), self.pool_n + float(n)
             if self.pool_n < self.min_attempts:
                 return
-        rate = self.pool_ok / self.pool_n
-        if rate >= self.promote_at:
+        pooled = self.pool_ok / self.pool_n
+        if pooled >= self.promote_at:
             self.delta = max(self.end, self.delta * self.factor)
-        elif self.demote_at is not None and rate < self.demote_at:
+        elif self.demote_at is not None and pooled < self.demote_at:
             self.delta = min(self.start, self.delta / self.factor)
         self.pool_ok, self.pool_n = 0.0, 0.0
 

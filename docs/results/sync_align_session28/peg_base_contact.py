@@ -16,7 +16,7 @@ Medians over the worlds (counts: sums and how many worlds had any).
 """
 import os
 import sys
-from collections import Counter
+from collections import Counter, defaultdict
 from pathlib import Path
 
 import mujoco
@@ -67,8 +67,7 @@ def main() -> None:
     inf = float("inf")
     first, best, at_touch = torch.full((n, 2), inf), torch.full((n, 2), inf), torch.full((n, 2), inf)
     centre = torch.full((n,), inf)
-    kinds, worlds_with = Counter(), Counter()
-    touched = torch.zeros(n, dtype=torch.bool)
+    kinds, worlds_with = Counter(), defaultdict(set)  # per pair kind: world-steps, and the worlds that had it
     in_align = torch.zeros(n, dtype=torch.bool)  # entered the align this episode (the return counts from there)
     ret, disc, k_align, r_align, steps_align = torch.zeros(n), torch.zeros(n), torch.zeros(n), torch.zeros(n), torch.zeros(n)
     subgoals = torch.zeros(n, dtype=torch.long)
@@ -102,9 +101,8 @@ def main() -> None:
                 pairs = cross_contacts(model, datas[w], sides)
                 for k in set(pairs):
                     kinds[k] += 1
-                    worlds_with[(k, w)] = 1
-                if pairs and not touched[w]:
-                    touched[w] = True
+                    worlds_with[k].add(w)
+                if pairs and at_touch[w, 0] == inf:  # the first cross contact
                     at_touch[w] = d[w]
         alive &= ~done
         if not alive.any():
@@ -114,8 +112,8 @@ def main() -> None:
     med = lambda x: f"{1e3 * float(x[seen & (x < inf)].median()):.0f}" if (seen & (x < inf)).any() else "-"  # noqa: E731
     print(f"{ck} (right arm's residual x{scale:g} in align), {' '.join(overrides)}: {int(seen.sum())} of {n} worlds in align")
     for k in sorted(kinds):
-        print(f"  contact {k}: {kinds[k]} world-steps, in {sum(1 for (kk, _w) in worlds_with if kk == k)} worlds")
-    print(f"  worlds with any cross contact: {int(touched.sum())}")
+        print(f"  contact {k}: {kinds[k]} world-steps, in {len(worlds_with[k])} worlds")
+    print(f"  worlds with any cross contact: {int((at_touch[:, 0] < inf).sum())}")
     for j, o in enumerate(("base", "peg")):
         print(f"  {o} to its align goal (mm, median): at the align's start {med(first[:, j])}, closest {med(best[:, j])}, "
               f"at the first cross contact {med(at_touch[:, j])}")
