@@ -73,6 +73,28 @@ def test_goal_coarse_is_the_goal_term_with_a_slope_far_from_the_goal(ctx, builti
     assert float(goal(ctx)[1]) < 15 * 3e-4 < float(coarse(ctx)[1]) / 100
 
 
+def test_goal_fine_has_the_slope_at_millimetres(ctx, builtin):
+    """conf/reward_term/goal_fine.yaml: from 1 cm to 2 mm off its goal the fine term (std 0.01, x5) rises
+    5 * (tanh(1) - tanh(0.2)) = 2.82, table 2's term (std 0.1, x15) 15 * (tanh(0.1) - tanh(0.02)) = 1.20."""
+    from hydra import compose, initialize_config_dir
+
+    from demobot.app import CONF_DIR
+
+    with initialize_config_dir(CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=["+task=sync", "+reward_term=[goal_coarse,goal_fine]"])
+    assert {"goal", "goal_coarse", "goal_fine"} <= set(cfg.reward_term)
+    fine, goal = REWARD_TERM.build(cfg.reward_term.goal_fine), REWARD_TERM.build(cfg.reward_term.goal)
+
+    def at(d):  # world 1 (goal stage) with its keypoints d metres off their goal
+        ctx.goal_keypoints = ctx.object_keypoints + torch.tensor([d, 0.0, 0.0])
+        return float(fine(ctx)[1]), float(goal(ctx)[1])
+
+    (f10, g10), (f2, g2) = at(0.01), at(0.002)
+    assert f2 - f10 == pytest.approx(5 * (math.tanh(1.0) - math.tanh(0.2)), rel=1e-4)
+    assert g2 - g10 == pytest.approx(15 * (math.tanh(0.1) - math.tanh(0.02)), rel=1e-4)
+    assert float(fine(ctx)[0]) == 0.0  # world 0 is in its reach stage: the term is gated to the goal stage
+
+
 def test_bonuses_pay_only_on_the_completing_step(ctx, builtin):
     ctx.events["segment_success"] = torch.tensor([True, False])  # world 1 is inside the threshold, not done
     assert build("goal_bonus", threshold=0.2).value(ctx).tolist() == [1.0, 0.0]

@@ -7,8 +7,10 @@ checkpoint's delta_goal (the goal curriculum's), and the closest each object's k
 goal (mean keypoint distance, mm, median over the worlds that entered).
 
 DELTA_GOAL=M sets the goal curriculum's threshold instead (m; 0.002 is its end, what eval's final thresholds use).
+SAMPLE=0 acts with the policy's mean instead of a draw (what eval does), so the precision it reports is the
+policy's own, without training's exploration noise.
 
-    [W=16] [ZERO_ARMS=0|right] [DELTA_GOAL=0.05] python docs/results/sync_align_session26/goal_segments.py <checkpoint.pt> [overrides]
+    [W=16] [ZERO_ARMS=0|right] [DELTA_GOAL=0.05] [SAMPLE=0] python docs/results/sync_align_session26/goal_segments.py <checkpoint.pt> [overrides]
 """
 import os
 import sys
@@ -26,7 +28,7 @@ def main() -> None:
     ck, overrides = sys.argv[1], sys.argv[2:]
     n = int(os.environ.get("W", "16"))
     env = zero_noise_env(n, overrides)
-    policy = load_policy(env, ck, sample=True)
+    policy = load_policy(env, ck, sample=os.environ.get("SAMPLE", "1") != "0")
     if os.environ.get("DELTA_GOAL"):  # metres: the goal curriculum set there instead of the checkpoint's
         from demobot.curricula.threshold_anneal import GoalThreshold
         for cur in env.c.curricula.values():
@@ -63,7 +65,8 @@ def main() -> None:
     entered = seen.sum(1)
     th = env.thresholds()["delta_goal"]
     arms = {"1": "both arms on the prior", "0": "the policy's arms", "right": "the right arm on the prior"}[which]
-    print(f"{ck}: {arms} in the goal segments, delta_goal {1e3 * th:.0f} mm, {' '.join(overrides)}")
+    acting = "sampled" if os.environ.get("SAMPLE", "1") != "0" else "the mean"
+    print(f"{ck}: {arms} in the goal segments ({acting}), delta_goal {1e3 * th:.1f} mm, {' '.join(overrides)}")
     for s in range(FIRST_GOAL, S):
         m = seen[s]
         close = ", ".join(f"{o} {1e3 * float(best[s, m, j].median()):.0f} mm" for j, o in enumerate(objs)) if m.any() else "-"
