@@ -28,7 +28,8 @@ def main() -> None:
     ck, overrides = sys.argv[1], sys.argv[2:]
     n = int(os.environ.get("W", "16"))
     env = zero_noise_env(n, overrides)
-    policy = load_policy(env, ck, sample=os.environ.get("SAMPLE", "1") != "0")
+    sample = os.environ.get("SAMPLE", "1") != "0"
+    policy = load_policy(env, ck, sample=sample)
     if os.environ.get("DELTA_GOAL"):  # metres: the goal curriculum set there instead of the checkpoint's
         from demobot.curricula.threshold_anneal import GoalThreshold
         for cur in env.c.curricula.values():
@@ -65,8 +66,7 @@ def main() -> None:
     entered = seen.sum(1)
     th = env.thresholds()["delta_goal"]
     arms = {"1": "both arms on the prior", "0": "the policy's arms", "right": "the right arm on the prior"}[which]
-    acting = "sampled" if os.environ.get("SAMPLE", "1") != "0" else "the mean"
-    print(f"{ck}: {arms} in the goal segments ({acting}), delta_goal {1e3 * th:.1f} mm, {' '.join(overrides)}")
+    print(f"{ck}: {arms} in the goal segments ({'sampled' if sample else 'the mean'}), delta_goal {1e3 * th:.1f} mm, {' '.join(overrides)}")
     for s in range(FIRST_GOAL, S):
         m = seen[s]
         close = ", ".join(f"{o} {1e3 * float(best[s, m, j].median()):.0f} mm" for j, o in enumerate(objs)) if m.any() else "-"
