@@ -26,6 +26,16 @@ whose peg stalled 36-45 cm off (session 28), completed 246 of 251 segments in th
 0.5 -> 0.4 -> 0.32 in two decisions and then completed none (docs/results/sync_align_session28/). Off
 (``None``) by default: the report's anneal only tightens.
 
+With ``settle`` set, the ``settle`` iterations after each change are not pooled. Right after a change the
+segments that end are biased: one that completes ends when it does, one that fails only at its timeout (2x the
+demo segment's duration + 1 s), so the first iterations after a tightening count the fast completions and the
+failures arrive later. At 16,384 worlds, where every iteration decides, that made a limit cycle: sync's goal
+threshold tightened 1.25 -> 0.74 cm in five consecutive iterations on rates of 0.77-0.92, the rate then fell to
+0.13-0.25 as the timeouts came in, four demotions took it back to 1.25 cm, and again, 15 iterations a cycle
+(promote_at 0.7, docs/results/gpu_session30/). ``settle`` >= a segment's timeout in iterations (sync's goal
+segments: 5 s = 250 control steps = 11 iterations of 24 steps) judges each level on segments that ran under it
+alone. 0 (the default): every iteration counts, the report's anneal.
+
 Evaluation uses ``finish()``: the threshold at ``end``, the precision the task asks for, whatever training got to.
 """
 from demobot.curricula.base import Curriculum
@@ -39,7 +49,7 @@ class ThresholdAnneal(Curriculum):
 
     def __init__(self, start: float | None = None, end: float | None = None, factor: float = 0.8,
                  promote_at: float = 0.8, metric: str | None = None, min_attempts: int = 20,
-                 demote_at: float | None = None):
+                 demote_at: float | None = None, settle: int = 0):
         start = self.default_start if start is None else start
         end = self.default_end if end is None else end
         metric = self.default_metric if metric is None else metric
@@ -51,12 +61,18 @@ class ThresholdAnneal(Curriculum):
                              f"promote_at={promote_at}")
         self.start, self.end, self.factor, self.promote_at, self.metric = start, end, factor, promote_at, metric
         self.demote_at = demote_at
+        if settle < 0:
+            raise ValueError(f"{type(self).__name__}: need settle >= 0 iterations, got {settle}")
+        self.settle, self.wait = int(settle), 0  # wait: iterations still to drop since the last change
         self.min_attempts = int(min_attempts)
         self.attempts_key = metric.removesuffix("success_rate") + "attempts"  # reach_success_rate -> reach_attempts
         self.delta = float(start)
         self.pool_ok, self.pool_n = 0.0, 0.0  # segments completed / ended since the last decision
 
     def update(self, stats: dict) -> None:
+        if self.wait > 0:  # settling after a change: these iterations' segments mostly began under the old level
+            self.wait -= 1
+            return
         rate, n = float(stats.get(self.metric, 0.0)), stats.get(self.attempts_key)
         if n is None:  # stats without attempt counts: this iteration's rate decides alone
             self.pool_ok, self.pool_n = rate, 1.0
@@ -64,12 +80,14 @@ class ThresholdAnneal(Curriculum):
             self.pool_ok, self.pool_n = self.pool_ok + rate * float(n), self.pool_n + float(n)
             if self.pool_n < self.min_attempts:
                 return
-        pooled = self.pool_ok / self.pool_n
+        pooled, before = self.pool_ok / self.pool_n, self.delta
         if pooled >= self.promote_at:
             self.delta = max(self.end, self.delta * self.factor)
         elif self.demote_at is not None and pooled < self.demote_at:
             self.delta = min(self.start, self.delta / self.factor)
         self.pool_ok, self.pool_n = 0.0, 0.0
+        if self.delta != before:
+            self.wait = self.settle
 
     def finish(self) -> None:
         self.delta = float(self.end)
@@ -78,11 +96,12 @@ class ThresholdAnneal(Curriculum):
         return {self.threshold: self.delta}
 
     def state_dict(self) -> dict:
-        return {"delta": self.delta, "pool_ok": self.pool_ok, "pool_n": self.pool_n}
+        return {"delta": self.delta, "pool_ok": self.pool_ok, "pool_n": self.pool_n, "wait": self.wait}
 
     def load_state_dict(self, state: dict) -> None:
         self.delta = float(state["delta"])
         self.pool_ok, self.pool_n = float(state.get("pool_ok", 0.0)), float(state.get("pool_n", 0.0))
+        self.wait = min(int(state.get("wait", 0)), self.settle)  # a checkpoint from before settle existed: 0
 
 
 @CURRICULUM.register("goal_threshold")

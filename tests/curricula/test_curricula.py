@@ -84,3 +84,25 @@ def test_threshold_anneal_pools_iterations_until_enough_segments_ended():
     c.update({"reach_success_rate": 1.0, "reach_attempts": 5})
     c2.load_state_dict(c.state_dict())  # a resumed run keeps the pool
     assert (c2.delta, c2.pool_n) == (pytest.approx(0.04), 5.0)
+
+
+def test_threshold_anneal_settles_after_a_change_before_judging_the_new_level():
+    # session 30's cycle at 16,384 worlds: fast completions arrive right after a tightening, the timeouts later
+    c = GoalThreshold(start=0.0125, end=0.002, factor=0.9, promote_at=0.7, demote_at=0.2, min_attempts=20, settle=3)
+    c.update({"goal_success_rate": 0.83, "goal_attempts": 3379})
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.01125) and c.wait == 3
+    for rate in (0.90, 0.92, 0.89):  # the biased iterations after the change: dropped, no second promotion
+        c.update({"goal_success_rate": rate, "goal_attempts": 3000})
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.01125) and (c.wait, c.pool_n) == (0, 0.0)
+    c.update({"goal_success_rate": 0.5, "goal_attempts": 3000})  # settled: the level's own rate, between the two
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.01125)
+    c.update({"goal_success_rate": 0.1, "goal_attempts": 3000})  # a demotion starts its own settling
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.0125) and c.wait == 3
+    c2 = GoalThreshold(settle=3)
+    c2.load_state_dict(c.state_dict())  # a resumed run goes on settling
+    assert c2.wait == 3
+    for _ in range(4):  # three dropped, then a demotion at start: it changes nothing, so no settling
+        c.update({"goal_success_rate": 0.0, "goal_attempts": 3000})
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.0125) and c.wait == 0
+    with pytest.raises(ValueError, match="settle"):
+        GoalThreshold(settle=-1)
