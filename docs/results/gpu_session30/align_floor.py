@@ -15,7 +15,7 @@ from pathlib import Path
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "sync_lift_session15"))
-from policy_io import load_ppo, zero_noise_env  # noqa: E402
+from policy_io import load_ppo, set_delta_goal, zero_noise_env  # noqa: E402
 
 ALIGN = 2  # sync: reach, lift, align, pre_insert, insert
 
@@ -25,9 +25,7 @@ def main() -> None:
     stride = int(os.environ.get("STRIDE", "10"))
     env = zero_noise_env(1, overrides)
     ppo = load_ppo(env, ck)
-    for cur in env.c.curricula.values():  # eval's final 2 mm for the goal threshold
-        if hasattr(cur, "threshold") and cur.threshold == "delta_goal":
-            cur.delta = 0.002
+    set_delta_goal(env, 0.002)  # eval's final threshold
     clip = float(env.cfg.residual_clip)
     objs = [o for _, o in env.subgoals.pairs]
     arms = [(r.name, torch.as_tensor(r.actuator_ids[:r.n_arm])) for r in env.sim.info.robots]
@@ -42,7 +40,8 @@ def main() -> None:
         seg = int(env.seg[0])
         nxt = env.step(td)["next"]
         if seg == ALIGN:
-            if t_align % stride == 0 or int(env.seg[0]) != ALIGN or bool(nxt["done"][0]):
+            ended = int(env.seg[0]) != ALIGN or bool(nxt["done"][0])  # completed, or the episode ended
+            if t_align % stride == 0 or ended:
                 r = env.reader.read()
                 cells = []
                 for o in objs:
@@ -56,7 +55,7 @@ def main() -> None:
                     cells.append(f"{float(arm.max()):.3f}, {int((arm > clip).sum())} of {len(ids)}")
                 print(f"  {t_align * env.dt:5.2f} | " + " | ".join(cells))
             t_align += 1
-            if int(env.seg[0]) != ALIGN or bool(nxt["done"][0]):
+            if ended:
                 print(f"  align ended after {t_align * env.dt:.2f} s (timeout {float(env.seg_timeout[ALIGN]):.2f} s): "
                       f"{'completed' if int(env.seg[0]) > ALIGN else 'episode ended'}")
                 break

@@ -19,7 +19,7 @@ from pathlib import Path
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "sync_lift_session15"))
-from policy_io import arms_zeroed, gated, load_policy, zero_noise_env  # noqa: E402
+from policy_io import arms_zeroed, gated, load_policy, set_delta_goal, zero_noise_env  # noqa: E402
 
 FIRST_GOAL = 2  # sync: reach, lift, then the goal segments align, pre_insert, insert
 
@@ -31,10 +31,7 @@ def main() -> None:
     sample = os.environ.get("SAMPLE", "1") != "0"
     policy = load_policy(env, ck, sample=sample)
     if os.environ.get("DELTA_GOAL"):  # metres: the goal curriculum set there instead of the checkpoint's
-        from demobot.curricula.threshold_anneal import GoalThreshold
-        for cur in env.c.curricula.values():
-            if isinstance(cur, GoalThreshold):
-                cur.delta = float(os.environ["DELTA_GOAL"])
+        set_delta_goal(env, float(os.environ["DELTA_GOAL"]))
     which = os.environ.get("ZERO_ARMS", "1")
     robots = {"1": env.sim.info.robots, "0": [], "right": env.sim.info.robots[1:]}[which]
     act = gated(policy, env, lambda seg: seg >= FIRST_GOAL, arms_zeroed(env, robots))

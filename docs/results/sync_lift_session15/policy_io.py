@@ -33,6 +33,14 @@ def load_policy(env, checkpoint: str, sample: bool = False):
     return (lambda td: ppo.act(td.clone())["action"]) if sample else (lambda td: ppo.act_inference(td["observation"]))
 
 
+def set_delta_goal(env, metres: float) -> None:
+    """The env's goal curriculum set to ``metres`` (instead of the checkpoint's threshold; 0.002 is eval's final)."""
+    from demobot.curricula.threshold_anneal import GoalThreshold
+    for cur in env.c.curricula.values():
+        if isinstance(cur, GoalThreshold):
+            cur.delta = float(metres)
+
+
 def zero_noise_env(n: int, overrides: list):
     """n worlds of CPU MuJoCo on the sync task, every episode from the scene's initial object poses (no
     reset noise), from .bench's scene and processed demo, with the caller's overrides."""
