@@ -10,7 +10,8 @@
 #   WARM=<file>: on a machine without the phase before (it was taken back, or the session ended), go on from
 #            that phase's policy_phase*.pt (carried in, e.g. under .bench/) with fresh worlds (train.warm_start).
 # TASK=async (default sync) trains another task from .bench/train_<task>_scene.pkl and .bench/processed_<task>
-# (scripts/stage_gpu.sh builds both for TASKS="sync async").
+# (scripts/stage_gpu.sh builds both for TASKS="sync async"). PROCESSED=<dir> another processed demo (e.g.
+# .bench/processed_sync_smooth: the alignment since session 31; .bench/processed_<task> is the one before).
 set -uo pipefail
 source benchmarks/gpu_common.sh
 PHASE=${PHASE:-1}; N=${N:-4096}; TRAIN_S=${TRAIN_S:-300}; EPISODES=${EPISODES:-512}
@@ -22,7 +23,7 @@ mkdir -p "$R" "${OUT:-/tmp/out}"
 archive="${OUT:-/tmp/out}/runs_phase$PHASE.tgz"
 pack() { tar czf "$archive.part" -C "$R" --exclude='*.pt' . && mv "$archive.part" "$archive"; }
 TASK=${TASK:-sync}
-common=(+task=$TASK sim=$SIM device=$DEVICE scene_file=.bench/train_${TASK}_scene.pkl train.processed=.bench/processed_$TASK
+common=(+task=$TASK sim=$SIM device=$DEVICE scene_file=.bench/train_${TASK}_scene.pkl train.processed=${PROCESSED:-.bench/processed_$TASK}
         hydra.output_subdir=null ${EXTRA:-})
 prev="$R/train$((PHASE - 1))"
 from=()  # what the training goes on from: nothing (phase 1), the phase before on this machine, or WARM

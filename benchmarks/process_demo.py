@@ -1,6 +1,6 @@
 """Time the demonstration pipeline on a 15-s, 30-fps, two-hand synthetic sync demo (CPU, offline estimators).
 
-    python benchmarks/process_demo.py [--seconds 15] [--out results/] [--demo-dir /tmp/sync_demo]
+    python benchmarks/process_demo.py [--seconds 15] [--out results/] [--demo-dir /tmp/sync_demo] [overrides...]
 
 Renders the demo first (not counted), then runs stage ``process`` with the default plug-ins
 (hand_estimator=synthetic, object_estimator=icp, pose_refiner=peg_hole, retargeter=fingertip_ik,
@@ -29,6 +29,8 @@ def main() -> None:
     ap.add_argument("--out", help="folder for process_demo.json")
     ap.add_argument("--demo-dir", help="reuse the demo rendered in this folder (render it there first if it has "
                                        "no demo.json); default: render into a temporary folder")
+    ap.add_argument("overrides", nargs="*", help="config overrides for the processing, e.g. "
+                                                 "alignment.smooth_orientation=false (the alignment before session 31)")
     args = ap.parse_args()
 
     from hydra import compose, initialize_config_dir
@@ -43,7 +45,7 @@ def main() -> None:
 
     plugin_loader.load_builtin()
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose("config", overrides=[f"+task={args.task}"])
+        cfg = compose("config", overrides=[f"+task={args.task}", *args.overrides])
     task = build_task(cfg)
     d = dict(task.demo["durations"])
     total = d.get("start", 0) + d.get("hold", 0) + sum(d[s.stage] for s in task.segments)
@@ -77,7 +79,8 @@ def main() -> None:
     if args.out:
         Path(args.out).mkdir(parents=True, exist_ok=True)
         (Path(args.out) / "process_demo.json").write_text(json.dumps({"times_s": times, "frames": demo.num_frames,
-                                                                      "report": report}, indent=2, default=float))
+                                                                      "overrides": args.overrides, "report": report},
+                                                                     indent=2, default=float))
 
 
 if __name__ == "__main__":

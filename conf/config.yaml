@@ -121,7 +121,11 @@ alignment:            # report eq. 1 (demobot/hands/alignment.py)
   iters: 300
   lr: 0.01
   w_prior: 1.0        # stay near the estimated articulation
-  w_smooth: 10.0      # temporal smoothness
+  w_smooth: 10.0      # temporal smoothness of theta and t
+  w_smooth_rot: 300.0 # ... and of the hand's orientation (docs/results/sync_drift_session31/)
+  w_accel: 300.0      # ... and the second differences of theta, t and the orientation
+  smooth_orientation: true  # false: smooth the correction to the estimated orientation instead (before session
+                            # 31: it keeps the estimator's noise); the demo the GPU policies trained on
   robust_px: 20.0     # Geman-McClure scale of the 2D term
   w_depth: 1000.0     # RGB-D term; 0 = eq. 1 alone
   flesh: 0.01         # m, a joint lies this far behind the skin it is seen on

@@ -4,7 +4,9 @@
 #   .whl/s1, .whl/s1b, .whl/s1c, .whl/s1d, .whl/s2   the staged wheels (../shared/device/stage.sh, re-split by restage_gpu_wheels.sh)
 #   .whl/s3                      tqdm (the GPU machine has none)
 #   .bench/sync_scene.pkl, .bench/train_sync_scene.pkl   the sync scene, no URDF assets needed there
-#   .bench/processed_sync/       the default synthetic sync demo, processed (stage=demo, stage=process)
+#   .bench/processed_sync/       the default synthetic sync demo, processed (stage=demo, stage=process) with the
+#                                alignment before session 31 (what the GPU policies trained on)
+#   .bench/processed_sync_smooth/  the same demo processed with today's defaults (docs/results/sync_drift_session31/)
 #   TASKS="sync async": the same scene and processed demo for each (benchmarks/gpu_train_sync.sh TASK=async)
 #   .bench/warpcache.txz.part*   Warp's kernels for sm_90, compiled here (scripts/warp_cuda_cache.py)
 # Both folders are git-ignored through .git/info/exclude, so a device call copies them only when `carry`
@@ -20,16 +22,25 @@ if ! ls .whl/s3/tqdm-*.whl >/dev/null 2>&1; then
     --platform any tqdm -d .whl/s3
 fi
 mkdir -p .bench
+# .bench/processed_<task>: the processed demo every GPU policy up to session 31 trained on (and its evals read),
+# the alignment before its orientation smoothing (demobot/hands/alignment.py, smooth_orientation);
+# .bench/processed_<task>_smooth: the same demo with the alignment's defaults since session 31
+LEGACY_ALIGN="alignment.smooth_orientation=false"
 for task in ${TASKS:-sync}; do
   if [ ! -f ".bench/train_${task}_scene.pkl" ]; then
     python3 benchmarks/sim_throughput.py --task "$task" --export-scene ".bench/train_${task}_scene.pkl"
   fi
-  if [ ! -f ".bench/processed_${task}/processed.npz" ]; then
+  if [ ! -f ".bench/processed_${task}/processed.npz" ] || [ ! -f ".bench/processed_${task}_smooth/processed.npz" ]; then
     tmp=$(mktemp -d)
     (cd "$tmp" && python3 -m demobot +task="$task" stage=demo hydra.run.dir="$tmp/run" \
-       && python3 -m demobot +task="$task" stage=process hydra.run.dir="$tmp/run")
-    art=$(ls -d "$tmp"/outputs/processed/"$task"/*/ | head -1)
-    mkdir -p ".bench/processed_${task}" && cp "$art"/processed.* "$art"/process_report.json ".bench/processed_${task}/"
+       && python3 -m demobot +task="$task" stage=process $LEGACY_ALIGN process.out_dir="$tmp/legacy" \
+            hydra.run.dir="$tmp/run" \
+       && python3 -m demobot +task="$task" stage=process process.out_dir="$tmp/smooth" hydra.run.dir="$tmp/run")
+    for kind in legacy smooth; do
+      dst=".bench/processed_${task}$([ $kind = smooth ] && echo _smooth)"
+      art=$(ls -d "$tmp/$kind"/*/ | head -1)
+      mkdir -p "$dst" && cp "$art"/processed.* "$art"/process_report.json "$dst/"
+    done
     rm -rf "$tmp"
   fi
 done

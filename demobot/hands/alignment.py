@@ -5,7 +5,9 @@ first rescaled by f/f_hat (the analytic part of the correction), we minimise ove
 
     sum_t sum_j c_tj rho(|| pi(K, MANO(theta_t, beta, R_t, t_t))_j - J2d_tj ||)       (eq. 1)
     + w_prior  sum_t ||theta_t - theta_hat_t||^2          (stay near the estimated articulation)
-    + w_smooth sum_t ||x_t - x_{t-1}||^2                   (temporal smoothness of theta, R, t)
+    + w_smooth sum_t ||x_t - x_{t-1}||^2                   (temporal smoothness of theta and t)
+    + w_smooth_rot sum_t ||R_t - R_{t-1}||_F^2 / 2            (... and of the orientation R_t)
+    + w_accel sum_t ||x_{t+1} - 2 x_t + x_{t-1}||^2       (their second differences, x = theta, t, R_t)
 
 with rho the Geman-McClure robust loss (scale ``robust_px``) and beta shared by all frames. A 2D fit
 leaves each hand's depth along the viewing ray loosely determined, so where the demo has depth we add
@@ -15,6 +17,12 @@ leaves each hand's depth along the viewing ray loosely determined, so where the 
 the depth image read at the detected joints, a joint lying ``flesh`` behind the skin it is seen on. Frames
 where the estimator found no hand are filled by interpolation between their valid neighbours (slerp
 for R) and reported. The result is returned in the world frame.
+
+``smooth_orientation=False`` is the alignment before session 31: the correction to R_t smoothed instead of R_t
+(which keeps the estimator's orientation noise) and no second differences. The processed demo every GPU policy up
+to session 31 trained on was made so (``scripts/stage_gpu.sh`` builds it that way). Measured on the synthetic sync
+demo against its ground truth (docs/results/sync_drift_session31/): 3D joint error 5.2 -> 3.0 mm, the retargeted
+arm's speed in the align 1.9 -> 0.4 rad/s (left) where the person's hand barely moves.
 """
 from __future__ import annotations
 
@@ -88,7 +96,7 @@ def depths_at_joints(demo, tracks: list[HandTrack]) -> list[np.ndarray]:
 def align_hand(track: HandTrack, layer: HandLayer, K: np.ndarray, T_world_cam: np.ndarray, iters: int = 300,
                lr: float = 0.01, w_prior: float = 1.0, w_smooth: float = 10.0, robust_px: float = 20.0,
                depth: np.ndarray | None = None, w_depth: float = 1000.0, flesh: float = 0.01,
-               robust_m: float = 0.03) -> AlignmentResult:
+               robust_m: float = 0.03, smooth_orientation: bool = True, w_smooth_rot: float = 300.0, w_accel: float = 300.0) -> AlignmentResult:
     track, filled = _interpolate(track)
     T = len(track)
     f64 = dict(dtype=torch.float64)
@@ -127,8 +135,18 @@ def align_hand(track: HandTrack, layer: HandLayer, K: np.ndarray, T_world_cam: n
         if depth is not None:
             loss = loss + w_depth * (w_d * _gmof((X[..., 2] - d_obs) ** 2, robust_m)).sum() / w_d.sum().clamp(min=1)
         loss = loss + w_prior * ((theta - theta_hat) ** 2).sum(-1).mean()
-        for x in (theta, rot, t * 10):  # t in decimetres so all terms weigh alike
+        for x in (theta, t * 10) if smooth_orientation else (theta, rot, t * 10):  # t in dm: all terms weigh alike
             loss = loss + w_smooth * ((x[1:] - x[:-1]) ** 2).sum(-1).mean()
+        if smooth_orientation:
+            # the orientation itself, not its correction: R0 carries the estimator's per-frame noise, which a
+            # smooth correction keeps (docs/results/sync_drift_session31/: 1.5 rad/s of wrist jitter where the
+            # person's hand does not turn). Half the squared chordal distance is the squared angle for small steps.
+            R = axis_angle_to_matrix(rot) @ R0
+            loss = loss + w_smooth_rot * 0.5 * ((R[1:] - R[:-1]) ** 2).sum((-2, -1)).mean()
+            # second differences: noise costs, a steady motion does not (first differences alone, weighted as
+            # strongly, lag a fast hand: sync_drift_session31)
+            for x in (theta, t * 10, R.flatten(1)):
+                loss = loss + w_accel * ((x[2:] - 2 * x[1:-1] + x[:-2]) ** 2).sum(-1).mean()
         loss.backward()
         opt.step()
         sched.step()

@@ -41,14 +41,14 @@ def set_delta_goal(env, metres: float) -> None:
             cur.delta = float(metres)
 
 
-def zero_noise_env(n: int, overrides: list):
+def zero_noise_env(n: int, overrides: list, processed: str = ".bench/processed_sync"):
     """n worlds of CPU MuJoCo on the sync task, every episode from the scene's initial object poses (no
-    reset noise), from .bench's scene and processed demo, with the caller's overrides."""
+    reset noise), from .bench's scene and ``processed`` (default .bench's processed demo), with the caller's overrides."""
     plugin_loader.load_builtin()
     with initialize_config_dir(CONF_DIR, version_base="1.3"):
         cfg = compose("config", overrides=["+task=sync", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0",
                                            "scene_file=.bench/train_sync_scene.pkl", *overrides])
-    return make_env(cfg, n, ".bench/processed_sync", reset_cfg={"name": "initial", "pos_noise": 0.0, "rot_noise": 0.0})
+    return make_env(cfg, n, processed, reset_cfg={"name": "initial", "pos_noise": 0.0, "rot_noise": 0.0})
 
 
 def arms_zeroed(env, robots, scale: float = 0.0) -> torch.Tensor:
