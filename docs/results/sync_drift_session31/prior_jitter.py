@@ -4,7 +4,7 @@ turn), the median frame-to-frame turn rate of each aligned hand's palm frame (wr
 and of the person's (ground truth), the median speed of the retargeted arm's 7 joints (the prior a_demo), and the
 3D joint error against the ground truth over all frames (process_report.json), and the torque the actuator's
 velocity feed-forward passes on from the prior: Kd |qd_demo| (Panda Kd, demobot/robots/urdf.py), its median over
-the align's frames of the largest arm joint. A residual changes position targets only, so it cannot cancel that torque.
+the align's frames of the largest arm joint. A residual changes position targets only, so it can fight that torque only through the PD.
 
     python docs/results/sync_drift_session31/prior_jitter.py <demo folder> <processed folder>...
 """
