@@ -96,7 +96,8 @@ def depths_at_joints(demo, tracks: list[HandTrack]) -> list[np.ndarray]:
 def align_hand(track: HandTrack, layer: HandLayer, K: np.ndarray, T_world_cam: np.ndarray, iters: int = 300,
                lr: float = 0.01, w_prior: float = 1.0, w_smooth: float = 10.0, robust_px: float = 20.0,
                depth: np.ndarray | None = None, w_depth: float = 1000.0, flesh: float = 0.01,
-               robust_m: float = 0.03, smooth_orientation: bool = True, w_smooth_rot: float = 300.0, w_accel: float = 300.0) -> AlignmentResult:
+               robust_m: float = 0.03, smooth_orientation: bool = True, w_smooth_rot: float = 300.0,
+               w_accel: float = 300.0) -> AlignmentResult:
     track, filled = _interpolate(track)
     T = len(track)
     f64 = dict(dtype=torch.float64)
@@ -121,13 +122,16 @@ def align_hand(track: HandTrack, layer: HandLayer, K: np.ndarray, T_world_cam: n
     opt = torch.optim.Adam([theta, beta, rot, t], lr=lr)
     sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, iters)
 
-    def joints_cam():
-        R = axis_angle_to_matrix(rot) @ R0
+    def orientation():
+        return axis_angle_to_matrix(rot) @ R0
+
+    def joints_cam(R):
         return layer(theta, beta.expand(T, -1), R, t)
 
     for _ in range(iters):
         opt.zero_grad()
-        X = joints_cam()
+        R = orientation()
+        X = joints_cam(R)
         uv = X @ K_t.T
         uv = uv[..., :2] / uv[..., 2:3].clamp(min=1e-3)
         r2 = ((uv - j2d) ** 2).sum(-1)
@@ -141,7 +145,6 @@ def align_hand(track: HandTrack, layer: HandLayer, K: np.ndarray, T_world_cam: n
             # the orientation itself, not its correction: R0 carries the estimator's per-frame noise, which a
             # smooth correction keeps (docs/results/sync_drift_session31/: 1.5 rad/s of wrist jitter where the
             # person's hand does not turn). Half the squared chordal distance is the squared angle for small steps.
-            R = axis_angle_to_matrix(rot) @ R0
             loss = loss + w_smooth_rot * 0.5 * ((R[1:] - R[:-1]) ** 2).sum((-2, -1)).mean()
             # second differences: noise costs, a steady motion does not (first differences alone, weighted as
             # strongly, lag a fast hand: sync_drift_session31)
@@ -151,11 +154,12 @@ def align_hand(track: HandTrack, layer: HandLayer, K: np.ndarray, T_world_cam: n
         opt.step()
         sched.step()
     with torch.no_grad():
-        X = joints_cam()
+        R = orientation()
+        X = joints_cam(R)
         uv = X @ K_t.T
         uv = uv[..., :2] / uv[..., 2:3]
         err = torch.linalg.norm(uv - j2d, dim=-1)[torch.as_tensor(track.valid)]
-        R_cam = (axis_angle_to_matrix(rot) @ R0).numpy()
+        R_cam = R.numpy()
         Rw, tw = T_world_cam[:3, :3], T_world_cam[:3, 3]
         joints_world = X.numpy() @ Rw.T + tw
         out = HandTrack(side=track.side, theta=theta.detach().numpy(), beta=np.repeat(beta.detach().numpy()[None], T, 0),

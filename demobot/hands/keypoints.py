@@ -23,3 +23,10 @@ def palm_axes(kp: np.ndarray) -> np.ndarray:
 def palm_frame(kp: np.ndarray) -> np.ndarray:
     """A rigid 4x4 frame on the palm: palm_axes at the wrist."""
     return pose_matrix(palm_axes(kp), kp[0])
+
+
+def palm_turn_rate(joints3d: np.ndarray, fps: float) -> np.ndarray:
+    """[T-1] rad/s: how fast the palm frame (palm_axes) turns from each frame to the next, of [T, 21, 3] keypoints."""
+    R = np.stack([palm_axes(kp) for kp in joints3d])
+    cos = (np.einsum("tij,tij->t", R[1:], R[:-1]) - 1) / 2  # (trace(R_t^T R_{t-1}) - 1) / 2
+    return np.arccos(np.clip(cos, -1, 1)) * fps

@@ -4,6 +4,7 @@ import pytest
 import torch
 
 from demobot.hands.alignment import align_hand, depth_at_joints
+from demobot.hands.keypoints import palm_turn_rate
 from demobot.hands.mano import OpenSkeleton
 from demobot.hands.synthetic import SyntheticHandEstimator
 
@@ -39,17 +40,6 @@ def test_alignment_lowers_the_3d_joint_error_below_10mm(sync_demo, side):
     assert res.interpolated.tolist() == (~track.valid).tolist()
 
 
-def _turn_rate(joints3d, fps):
-    """rad/s, per frame step: how fast the palm frame (wrist -> index and pinky knuckles) turns."""
-    o = joints3d[:, 0]
-    x = joints3d[:, 5] - o
-    z = np.cross(x, joints3d[:, 17] - o)
-    x, z = x / np.linalg.norm(x, axis=1, keepdims=True), z / np.linalg.norm(z, axis=1, keepdims=True)
-    R = np.stack([x, np.cross(z, x), z], 2)
-    cos = (np.einsum("tij,tij->t", R[1:], R[:-1]) - 1) / 2  # trace(R_t^T R_{t-1})
-    return np.arccos(np.clip(cos, -1, 1)) * fps
-
-
 def test_alignment_smooths_the_wrist_orientation_not_only_its_correction(sync_demo):
     """The estimator's orientation noise (0.05 rad per frame) is smoothed away: the aligned palm turns at the
     person's rate. Smoothing only the correction to the estimate kept all of its noise (1.3-1.6 rad/s of jitter
@@ -58,5 +48,5 @@ def test_alignment_smooths_the_wrist_orientation_not_only_its_correction(sync_de
     track = SyntheticHandEstimator(seed=0).estimate(sync_demo)["left"]
     layer, T_wc = OpenSkeleton("left"), sync_demo.camera.T_world_cam
     res = align_hand(track, layer, sync_demo.camera.K, T_wc, depth=depth_at_joints(sync_demo, track))
-    jitter = np.abs(_turn_rate(res.joints3d, sync_demo.fps) - _turn_rate(gt["left_joints3d"], sync_demo.fps))
+    jitter = np.abs(palm_turn_rate(res.joints3d, sync_demo.fps) - palm_turn_rate(gt["left_joints3d"], sync_demo.fps))
     assert np.median(jitter) < 0.5, np.median(jitter)

@@ -1,6 +1,6 @@
 """How much the processed demo shakes where the person's hand does not: for each processed artifact, over the sync
 demo's align segment (frames 151-210, where the synthetic person carries both objects slowly and the hands do not
-turn), the median frame-to-frame turn rate of each aligned hand's palm frame (wrist -> index and pinky knuckles)
+turn), the median frame-to-frame turn rate of each aligned hand's palm frame (demobot.hands.keypoints.palm_axes)
 and of the person's (ground truth), the median speed of the retargeted arm's 7 joints (the prior a_demo), and the
 3D joint error against the ground truth over all frames (process_report.json), and the torque the actuator's
 velocity feed-forward passes on from the prior: Kd |qd_demo| (Panda Kd, demobot/robots/urdf.py), its median over
@@ -14,19 +14,11 @@ from pathlib import Path
 
 import numpy as np
 
+from demobot.hands.keypoints import palm_turn_rate
 from demobot.robots.urdf import ARMS as ARM_SPECS
 
 ALIGN = slice(151, 210)
 ARMS = {"left": range(0, 7), "right": range(23, 30)}  # the sync scene's actuator order
-
-
-def turn_rate(joints3d: np.ndarray, fps: float) -> np.ndarray:
-    o = joints3d[:, 0]
-    x = joints3d[:, 5] - o
-    z = np.cross(x, joints3d[:, 17] - o)
-    x, z = x / np.linalg.norm(x, axis=1, keepdims=True), z / np.linalg.norm(z, axis=1, keepdims=True)
-    R = np.stack([x, np.cross(z, x), z], 2)
-    return np.arccos(np.clip((np.einsum("tij,tij->t", R[1:], R[:-1]) - 1) / 2, -1, 1)) * fps
 
 
 def main() -> None:
@@ -41,8 +33,8 @@ def main() -> None:
         rep = json.load(open(art / "process_report.json"))
         cells = []
         for side, ids in ARMS.items():
-            est = np.median(turn_rate(z[f"hand_joints_{side}"], fps)[ALIGN])
-            person = np.median(turn_rate(gt[f"{side}_joints3d"], fps)[ALIGN])
+            est = np.median(palm_turn_rate(z[f"hand_joints_{side}"], fps)[ALIGN])
+            person = np.median(palm_turn_rate(gt[f"{side}_joints3d"], fps)[ALIGN])
             qd = np.diff(z["q"][:, list(ids)], axis=0)[ALIGN] * fps  # [frames, 7] rad/s
             arm = np.median(np.linalg.norm(qd, axis=1))
             torque = np.median(np.abs(kd * qd).max(1))

@@ -10,12 +10,12 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path[:0] = ["tests", "tests/hands"]
+sys.path.insert(0, "tests")
 from conftest import short_demo, task_config  # noqa: E402
-from test_alignment import _turn_rate  # noqa: E402
 
 from demobot import plugin_loader  # noqa: E402
 from demobot.hands.alignment import align_hand, depth_at_joints  # noqa: E402
+from demobot.hands.keypoints import palm_turn_rate  # noqa: E402
 from demobot.hands.mano import OpenSkeleton  # noqa: E402
 from demobot.hands.synthetic import SyntheticHandEstimator  # noqa: E402
 from demobot.tasks.registry import TASK  # noqa: E402
@@ -37,7 +37,7 @@ def main() -> None:
             res = align_hand(track, layer, demo.camera.K, T_wc, depth=depth_at_joints(demo, track), w_smooth=w,
                              smooth_orientation=so, w_smooth_rot=wr, w_accel=wa)
             err = np.linalg.norm(res.joints3d - gt[f"{side}_joints3d"], axis=-1)[track.valid].mean()
-            turn = np.abs(_turn_rate(res.joints3d, demo.fps) - _turn_rate(gt[f"{side}_joints3d"], demo.fps))
+            turn = np.abs(palm_turn_rate(res.joints3d, demo.fps) - palm_turn_rate(gt[f"{side}_joints3d"], demo.fps))
             print(f"{side} | {so} {w} {wr} {wa} | {1e3 * err:.2f} | {np.median(turn):.2f}", flush=True)
 
 
