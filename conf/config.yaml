@@ -59,6 +59,8 @@ train:                # stage `train`: residual PPO (demobot/rl/trainer.py)
                       # curricula and counters with fresh worlds (a run moved to another machine)
   warm_start_fresh_curricula: []  # curricula (by config name, e.g. [goal_threshold]) a warm start leaves at their
                       # configured start instead of the checkpoint's state: re-open a threshold the policy stalled at
+  warm_start_hold: 45 # iterations after a warm start in which no curriculum judges: fresh worlds start in lockstep
+                      # and take ~45-90 iterations to mix (sync, 16,384 worlds: docs/results/gpu_session32/)
   resume_search:      # where resume=auto looks (relative to the working directory)
     - outputs/${oc.select:task.task_name,no_task}/${hydra:runtime.choices.ablation}/seed${seed}/*
     - outputs/multirun/*/${oc.select:task.task_name,no_task}/${hydra:runtime.choices.ablation}/seed${seed}

@@ -9,4 +9,5 @@ reach_threshold:
   promote_at: 0.8
   metric: reach_success_rate   # per iteration: reach segments completed / attempted (demobot/envs)
   min_attempts: 20   # pool iterations until this many segments ended before deciding
+  min_iterations: 1   # also pool at least this many iterations per decision (see goal_threshold.yaml)
   settle: 0   # iterations not pooled after each change (>= a segment's timeout in iterations; sync's goal: 11); 0: the report's

@@ -8,6 +8,10 @@ class Curriculum:
     def update(self, stats: dict) -> None:
         pass
 
+    def hold(self, iterations: int) -> None:
+        """Do not judge the next ``iterations`` updates: the worlds are fresh (a warm start) and the first
+        segments to end are not a sample of the policy's rate."""
+
     def finish(self) -> None:
         """Jump to the curriculum's end (evaluation asks for the task's final precision)."""
 

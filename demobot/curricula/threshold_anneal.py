@@ -36,6 +36,21 @@ threshold tightened 1.25 -> 0.74 cm in five consecutive iterations on rates of 0
 segments: 5 s = 250 control steps = 11 iterations of 24 steps) judges each level on segments that ran under it
 alone. 0 (the default): every iteration counts, the report's anneal.
 
+With ``min_iterations`` set, a decision also waits until that many iterations are pooled (after ``settle``).
+At thousands of worlds ``min_attempts`` is met in one iteration, and while the worlds move in cohorts one
+iteration's rate is one cohort's: after session 32's warm start the single-iteration goal rate swung between
+0.0 and 1.0 for ~60 iterations and took ~120 to come within 0.1 of the 22-iteration pooled rate, and four
+promotions (1.26 -> 0.82 cm) came on single iterations of 0.71-0.80 while the pooled rate was 0.56-0.63, at
+which the policy then held 0.82 cm for 170 iterations. 1 (the default): each decision as soon as
+``min_attempts`` ended.
+
+``hold(n)`` skips the next n updates whatever ``settle`` is: the trainer calls it after a warm start
+(``train.warm_start_hold``). Fresh worlds all start at s0 and move in lockstep, so for tens of iterations each
+iteration's ended segments are one cohort: the first 59 goal segments to end after session 32's warm start were
+all drops (rate 0.0), the next iteration's 21,019 were completions (0.998). On such single-iteration rates
+the carried 1.13-cm goal threshold was demoted three times to 1.55 cm in 28 iterations and took 69 iterations
+to come back (docs/results/gpu_session32/).
+
 Evaluation uses ``finish()``: the threshold at ``end``, the precision the task asks for, whatever training got to.
 """
 from demobot.curricula.base import Curriculum
@@ -49,7 +64,7 @@ class ThresholdAnneal(Curriculum):
 
     def __init__(self, start: float | None = None, end: float | None = None, factor: float = 0.8,
                  promote_at: float = 0.8, metric: str | None = None, min_attempts: int = 20,
-                 demote_at: float | None = None, settle: int = 0):
+                 demote_at: float | None = None, settle: int = 0, min_iterations: int = 1):
         start = self.default_start if start is None else start
         end = self.default_end if end is None else end
         metric = self.default_metric if metric is None else metric
@@ -65,29 +80,38 @@ class ThresholdAnneal(Curriculum):
             raise ValueError(f"{type(self).__name__}: need settle >= 0 iterations, got {settle}")
         self.settle, self.wait = int(settle), 0  # wait: iterations still to drop since the last change
         self.min_attempts = int(min_attempts)
+        if min_iterations < 1:
+            raise ValueError(f"{type(self).__name__}: need min_iterations >= 1, got {min_iterations}")
+        self.min_iterations = int(min_iterations)
         self.attempts_key = metric.removesuffix("success_rate") + "attempts"  # reach_success_rate -> reach_attempts
         self.delta = float(start)
         self.pool_ok, self.pool_n = 0.0, 0.0  # segments completed / ended since the last decision
+        self.pool_iters = 0  # iterations pooled since the last decision
 
     def update(self, stats: dict) -> None:
         if self.wait > 0:  # settling after a change: these iterations' segments mostly began under the old level
             self.wait -= 1
             return
         rate, n = float(stats.get(self.metric, 0.0)), stats.get(self.attempts_key)
-        if n is None:  # stats without attempt counts: this iteration's rate decides alone
-            self.pool_ok, self.pool_n = rate, 1.0
+        self.pool_iters += 1
+        if n is None:  # stats without attempt counts: each iteration's rate weighs the same
+            self.pool_ok, self.pool_n = self.pool_ok + rate, self.pool_n + 1.0
         else:
             self.pool_ok, self.pool_n = self.pool_ok + rate * float(n), self.pool_n + float(n)
-            if self.pool_n < self.min_attempts:
-                return
+        if (n is not None and self.pool_n < self.min_attempts) or self.pool_iters < self.min_iterations:
+            return
         pooled, before = self.pool_ok / self.pool_n, self.delta
         if pooled >= self.promote_at:
             self.delta = max(self.end, self.delta * self.factor)
         elif self.demote_at is not None and pooled < self.demote_at:
             self.delta = min(self.start, self.delta / self.factor)
-        self.pool_ok, self.pool_n = 0.0, 0.0
+        self.pool_ok, self.pool_n, self.pool_iters = 0.0, 0.0, 0
         if self.delta != before:
             self.wait = self.settle
+
+    def hold(self, iterations: int) -> None:
+        self.wait = max(self.wait, int(iterations))
+        self.pool_ok, self.pool_n, self.pool_iters = 0.0, 0.0, 0
 
     def finish(self) -> None:
         self.delta = float(self.end)
@@ -96,12 +120,15 @@ class ThresholdAnneal(Curriculum):
         return {self.threshold: self.delta}
 
     def state_dict(self) -> dict:
-        return {"delta": self.delta, "pool_ok": self.pool_ok, "pool_n": self.pool_n, "wait": self.wait}
+        return {"delta": self.delta, "pool_ok": self.pool_ok, "pool_n": self.pool_n, "wait": self.wait,
+                "pool_iters": self.pool_iters}
 
     def load_state_dict(self, state: dict) -> None:
         self.delta = float(state["delta"])
         self.pool_ok, self.pool_n = float(state.get("pool_ok", 0.0)), float(state.get("pool_n", 0.0))
-        self.wait = min(int(state.get("wait", 0)), self.settle)  # a checkpoint from before settle existed: 0
+        self.pool_iters = int(state.get("pool_iters", 0))
+        # a checkpoint from before settle existed: 0; not capped at settle, a resume inside a hold() goes on with it
+        self.wait = int(state.get("wait", 0))
 
 
 @CURRICULUM.register("goal_threshold")

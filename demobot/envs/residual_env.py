@@ -23,7 +23,7 @@ from demobot.components import Components
 from demobot.envs.config import EnvConfig
 from demobot.envs.prior import MotionPrior
 from demobot.envs.readout import SceneReader
-from demobot.envs.rewards import pair_rewards
+from demobot.envs.rewards import assembly_frame, pair_rewards
 from demobot.envs.step_graph import CapturedCall
 from demobot.envs.subgoals import GOAL, LIFT, REACH, SubGoals
 from demobot.errors import ConfigError
@@ -46,6 +46,9 @@ class ResidualEnv(EnvBase):
         home = torch.as_tensor(info.home_qpos, dtype=torch.float32, device=dev)[self.reader.qpos_adr]
         self.prior = prior if cfg.motion_prior else prior.without_demo(home)
         self.subgoals = SubGoals(self.task, comps.scene, self.prior, dev, cfg.grasp_region)
+        # the hole object's frame keypoints for the peg's rewards (goal_relative); None without an assembly
+        asm = assembly_frame(self.task, info)
+        self.assembly_frame = None if asm is None else (asm[0], asm[1], asm[2].to(dev))
         self.dt = cfg.decimation * float(sim.model.opt.timestep)
         S = self.prior.num_segments
         self.seg_duration = self.prior.seg_duration.to(dev)  # [S] s; computed once, read every step

@@ -27,6 +27,10 @@ class RewardContext:
     # [N,3] where the palm should be to grasp (the env's: the demo's palm at the keyframe, carried with the
     # object); None = the object's centre of mass
     reach_target: torch.Tensor | None = None
+    # [N,3,3] in the peg's context of a task with an assembly (task.assembly: peg, hole): three of the hole
+    # object's keypoints that span its frame, now and at the sub-goal; None for every other pair
+    partner_frame: torch.Tensor | None = None
+    partner_goal_frame: torch.Tensor | None = None
 
     def d_h2o(self) -> torch.Tensor:
         """Palm to the reach target (or to the object's centre of mass without one)."""
@@ -40,6 +44,26 @@ class RewardContext:
 
     def d_goal(self) -> torch.Tensor:
         return torch.linalg.norm(self.object_keypoints - self.goal_keypoints, dim=-1).mean(dim=-1)
+
+    def d_goal_in_partner(self) -> torch.Tensor | None:
+        """d_goal with the object's keypoints and the sub-goal's each expressed in the partner's frame (its
+        frame now, and at the sub-goal): how far the peg is from where the demo has it *relative to the hole*,
+        whatever the two are off in the world together. None where the pair has no partner."""
+        if self.partner_frame is None:
+            return None
+        here = _in_frame(self.object_keypoints, self.partner_frame)
+        goal = _in_frame(self.goal_keypoints, self.partner_goal_frame)
+        return torch.linalg.norm(here - goal, dim=-1).mean(dim=-1)
+
+
+def _in_frame(points: torch.Tensor, frame: torch.Tensor) -> torch.Tensor:
+    """[N,K,3] world points in the orthonormal frame that three points [N,3,3] span (origin the first, x
+    towards the second, z normal to the three; Gram-Schmidt, no SVD, so it runs in a captured CUDA graph)."""
+    o, a, b = frame[:, 0], frame[:, 1], frame[:, 2]
+    x = torch.nn.functional.normalize(a - o, dim=-1)
+    z = torch.nn.functional.normalize(torch.linalg.cross(x, b - o), dim=-1)
+    rot = torch.stack([x, torch.linalg.cross(z, x), z], dim=-1)  # [N,3,3], columns the frame's axes
+    return (points - o.unsqueeze(1)) @ rot
 
 
 class RewardTerm:

@@ -48,6 +48,30 @@ class Goal(RewardTerm):
         return 1 - torch.tanh(ctx.d_goal() / self.std)
 
 
+@REWARD_TERM.register("goal_relative")
+class GoalRelative(RewardTerm):
+    """1 - tanh(d / std), d the peg's keypoints to the sub-goal's in the hole object's frame
+    (``RewardContext.d_goal_in_partner``); 0 for pairs that are not an assembly's peg. Not in the report.
+
+    The absolute goal term scores each object against its own goal, so a peg 2 mm off its goal beside a base
+    6 mm off can be 5.5 mm off the hole's axis, with 1 mm of clearance: sync's 9,182 completes the pre-insert
+    so at 1 cm and then sits on the rim for the insert's whole 5 s (docs/results/gpu_session32/insert.py).
+    This term scores what the insertion needs, the two parts' relative pose.
+    """
+
+    def __init__(self, std: float = 0.01, **kw):
+        super().__init__(**kw)
+        if std <= 0:
+            raise ValueError(f"goal_relative.std must be positive, got {std}")
+        self.std = float(std)
+
+    def value(self, ctx: RewardContext) -> torch.Tensor:
+        d = ctx.d_goal_in_partner()
+        if d is None:
+            return torch.zeros(ctx.stage.shape, device=ctx.stage.device)
+        return 1 - torch.tanh(d / self.std)
+
+
 def _on_completion(ctx: RewardContext, condition: torch.Tensor) -> torch.Tensor:
     done = ctx.events.get("segment_success")
     return (condition if done is None else condition & done).float()

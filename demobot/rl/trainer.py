@@ -133,6 +133,8 @@ class Trainer:
             # (sync's align at 15 cm with the peg 36-45 cm off, docs/results/sync_align_session28/)
             if k in curricula and k not in fresh:
                 cur.load_state_dict(curricula[k])
+            # fresh worlds move in lockstep at first: their first ended segments are one cohort, not a rate
+            cur.hold(int(self.tcfg.get("warm_start_hold") or 0))
         log.info("warm start from %s (iteration %d, %d env steps; fresh worlds%s)", path, self.iteration,
                  self.env_steps, f"; curricula at their start: {fresh}" if fresh else "")
 

@@ -106,3 +106,42 @@ def test_threshold_anneal_settles_after_a_change_before_judging_the_new_level():
     assert c.thresholds()["delta_goal"] == pytest.approx(0.0125) and c.wait == 0
     with pytest.raises(ValueError, match="settle"):
         GoalThreshold(settle=-1)
+
+
+def test_threshold_anneal_holds_its_level_through_a_warm_starts_lockstep_cohorts():
+    # session 32's warm start at 16,384 worlds: the first goal segments to end were 59 drops, then 21,019
+    # completions; judged one iteration at a time, the carried 1.13-cm level was demoted three times
+    c = GoalThreshold(start=0.0155, end=0.002, factor=0.9, promote_at=0.7, demote_at=0.2, min_attempts=20, settle=11)
+    c.load_state_dict({"delta": 0.0113, "pool_ok": 5.0, "pool_n": 10.0, "wait": 0})
+    c.hold(4)
+    assert (c.wait, c.pool_n) == (4, 0.0)  # what was pooled before the move is not this machine's worlds either
+    for rate, n in ((0.0, 59), (0.998, 21019), (0.067, 870), (0.0, 30)):
+        c.update({"goal_success_rate": rate, "goal_attempts": n})
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.0113) and c.wait == 0
+    c.update({"goal_success_rate": 0.0, "goal_attempts": 59})  # held no longer: judged, and demoted
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.0113 / 0.9) and c.wait == 11
+    c.hold(3)  # a hold shorter than the settling under way does not cut it short
+    assert c.wait == 11
+    c2 = GoalThreshold(settle=3)
+    c2.load_state_dict(c.state_dict())  # a resume inside a hold or a settling longer than its settle goes on with it
+    assert c2.wait == 11
+
+
+def test_threshold_anneal_pools_min_iterations_across_cohorts_before_deciding():
+    # session 32 at 0.92 cm: single iterations of 0.72-0.80 among a window pooled at 0.56-0.63
+    c = GoalThreshold(start=0.0155, end=0.002, factor=0.9, promote_at=0.7, demote_at=0.2, min_attempts=20,
+                      min_iterations=3)
+    c.load_state_dict({"delta": 0.0092})
+    c.update({"goal_success_rate": 0.80, "goal_attempts": 1000})  # alone it would promote
+    c.update({"goal_success_rate": 0.45, "goal_attempts": 1000})
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.0092) and c.pool_iters == 2
+    c2 = GoalThreshold(min_iterations=3)
+    c2.load_state_dict(c.state_dict())  # a resumed run keeps the iterations pooled
+    assert c2.pool_iters == 2
+    c.update({"goal_success_rate": 0.55, "goal_attempts": 1000})  # pooled 0.60 over three: held, pool emptied
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.0092) and (c.pool_iters, c.pool_n) == (0, 0.0)
+    for _ in range(3):
+        c.update({"goal_success_rate": 0.75, "goal_attempts": 1000})
+    assert c.thresholds()["delta_goal"] == pytest.approx(0.0092 * 0.9)
+    with pytest.raises(ValueError, match="min_iterations"):
+        GoalThreshold(min_iterations=0)

@@ -1,4 +1,6 @@
 """The residual environment on CPU MuJoCo with the short sync demo's processed artifact."""
+import math
+
 import pytest
 import torch
 from torchrl.envs.utils import check_env_specs
@@ -428,3 +430,27 @@ def test_hold_squeeze_must_be_positive(sync_processed):
     from demobot.errors import ConfigError
     with pytest.raises(ConfigError, match="env.hold_squeeze"):
         env_for(sync_processed, "env.hold_squeeze=0")
+
+
+def test_goal_relative_scores_the_peg_against_the_base_in_syncs_goal_segments(sync_processed):
+    """+reward_term=goal_relative on sync: the base's frame comes from three of its keypoints (the largest
+    triangle), the term pays in the peg's pair only, and at the demo's own sub-goal poses it is at its top; 1 cm
+    off, 1 - tanh(1)."""
+    from demobot.envs.rewards import assembly_frame, pair_context
+    e = env_for(sync_processed, "+reward_term=goal_relative")
+    peg, hole, ids = e.assembly_frame
+    assert (peg, hole) == ("peg", "base") and len(set(ids.tolist())) == 3
+    term = e.c.rewards.terms["goal_relative"]
+    goal = {o: e.prior.goals[o][torch.tensor([2, 4])] for o in ("base", "peg")}  # the align's and the insert's
+    stage = torch.full((2,), 2)  # goal
+    kw = dict(partner_frame=goal["base"][:, ids], partner_goal_frame=goal["base"][:, ids])
+    ctx = pair_context(e.reader.read(), 1, "peg", goal["peg"], torch.zeros(2), stage, {}, {}, **kw)
+    ctx.object_keypoints = goal["peg"]  # the peg where the demo has it: relative distance 0
+    assert torch.allclose(term.value(ctx), torch.ones(2), atol=1e-5)
+    ctx.object_keypoints = goal["peg"] + torch.tensor([0.0, 0.01, 0.0])  # 1 cm off, the base where it should be
+    assert torch.allclose(term.value(ctx), torch.full((2,), 1 - math.tanh(1.0)), atol=1e-4)
+    # the base's own pair has no partner: the term is 0 there whatever the poses
+    ctx = pair_context(e.reader.read(), 0, "base", goal["base"], torch.zeros(2), stage, {}, {})
+    assert term.value(ctx).tolist() == [0.0, 0.0]
+    # a task without an assembly frames nothing
+    assert assembly_frame(type("T", (), {"assembly": {}, "task_name": "t"})(), e.sim.info) is None

@@ -100,3 +100,29 @@ def test_bonuses_pay_only_on_the_completing_step(ctx, builtin):
     assert build("goal_bonus", threshold=0.2).value(ctx).tolist() == [1.0, 0.0]
     assert build("reach_bonus", threshold=0.5).value(ctx).tolist() == [1.0, 0.0]
     assert build("switch_bonus").value(ctx).tolist() == [0.0, 0.0]  # no switch event in this task
+
+
+def _rot_z(deg):
+    c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+    return torch.tensor([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def test_goal_relative_scores_the_peg_in_the_holes_frame(ctx, builtin):
+    """A hole frame (three corners) and a peg on its axis at the sub-goal. Moving and turning both parts together
+    leaves goal_relative at its top while the goal term falls; the peg 5.5 mm off the hole's axis (sync's 9,182 at
+    the end of its pre-insert, docs/results/gpu_session32/insert.py) scores 1 - tanh(0.55); a pair without a
+    partner scores 0."""
+    hole = torch.tensor([[-0.04, -0.04, 0.0], [0.04, -0.04, 0.0], [-0.04, 0.04, 0.0]])
+    peg = torch.tensor([[0.0, 0.0, 0.07], [0.0, 0.0, 0.12], [0.0, 0.0, 0.17]])
+    move = lambda p, deg, t: p @ _rot_z(deg).T + torch.tensor(t)  # noqa: E731
+    ctx.goal_keypoints, ctx.partner_goal_frame = peg.expand(2, -1, -1), hole.expand(2, -1, -1)
+    # world 0: both parts 3 cm off and turned 30 degrees together; world 1: the peg 5.5 mm off the axis
+    ctx.object_keypoints = torch.stack([move(peg, 30, [0.03, 0.0, 0.0]), peg + torch.tensor([0.0055, 0.0, 0.0])])
+    ctx.partner_frame = torch.stack([move(hole, 30, [0.03, 0.0, 0.0]), hole])
+    rel, goal = build("goal_relative", std=0.01), build("goal", std=0.1)
+    assert torch.allclose(rel.value(ctx), torch.tensor([1.0, 1 - math.tanh(0.55)]), atol=1e-5)
+    assert float(goal.value(ctx)[0]) < 0.75  # the absolute term sees the pair's 3-cm move
+    ctx.partner_frame = ctx.partner_goal_frame = None
+    assert rel.value(ctx).tolist() == [0.0, 0.0]
+    with pytest.raises(ValueError, match="std"):
+        build("goal_relative", std=0.0)

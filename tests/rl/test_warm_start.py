@@ -37,6 +37,9 @@ def test_warm_start_continues_optimizer_curricula_and_counters(sync_processed, t
     saved = load_checkpoint(slim)["env"]["curricula"]
     again = load_checkpoint(tmp_path / "moved/checkpoints/ckpt_000003.pt")["env"]["curricula"]
     assert saved.keys() == again.keys() and saved  # every curriculum came across
+    # and none judges the fresh worlds' first iterations: train.warm_start_hold (45) less the one run here
+    held = {k: c["wait"] for k, c in again.items() if "wait" in c}
+    assert "goal_threshold" in held and held == {k: 44 for k, c in saved.items() if "wait" in c}
 
 
 def _goal_delta(ckpt) -> float:

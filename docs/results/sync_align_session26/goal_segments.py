@@ -7,10 +7,11 @@ checkpoint's delta_goal (the goal curriculum's), and the closest each object's k
 goal (mean keypoint distance, mm, median over the worlds that entered).
 
 DELTA_GOAL=M sets the goal curriculum's threshold instead (m; 0.002 is its end, what eval's final thresholds use).
+PROCESSED=<dir> another processed demo (.bench/processed_sync_smooth: the alignment since session 31).
 SAMPLE=0 acts with the policy's mean instead of a draw (what eval does), so the precision it reports is the
 policy's own, without training's exploration noise.
 
-    [W=16] [ZERO_ARMS=0|right] [DELTA_GOAL=0.05] [SAMPLE=0] python docs/results/sync_align_session26/goal_segments.py <checkpoint.pt> [overrides]
+    [W=16] [ZERO_ARMS=0|right] [DELTA_GOAL=0.05] [SAMPLE=0] [PROCESSED=<dir>] python docs/results/sync_align_session26/goal_segments.py <checkpoint.pt> [overrides]
 """
 import os
 import sys
@@ -27,7 +28,7 @@ FIRST_GOAL = 2  # sync: reach, lift, then the goal segments align, pre_insert, i
 def main() -> None:
     ck, overrides = sys.argv[1], sys.argv[2:]
     n = int(os.environ.get("W", "16"))
-    env = zero_noise_env(n, overrides)
+    env = zero_noise_env(n, overrides, os.environ.get("PROCESSED", ".bench/processed_sync"))
     sample = os.environ.get("SAMPLE", "1") != "0"
     policy = load_policy(env, ck, sample=sample)
     if os.environ.get("DELTA_GOAL"):  # metres: the goal curriculum set there instead of the checkpoint's
