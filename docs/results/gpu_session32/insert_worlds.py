@@ -1,0 +1,94 @@
+"""insert.py over W worlds from randomized initial object poses (eval's reset: the scene's poses plus
+reset.pos_noise / rot_noise), the checkpoint's mean action, the goal threshold at DELTA_GOAL (default 0.01 m).
+Each world runs one episode. For the worlds whose pre-insert completes, the peg in the base's frame at that step
+(lateral offset from the hole's axis, height of its lower end above the hole's top face, tilt; insert.py's
+measures), and in the insert the closest the peg's lower end came to the axis while at or below 2 mm above the top
+face (nan: it never got that low). Prints each world and the medians.
+
+    [W=16] [DELTA_GOAL=0.01] [PROCESSED=.bench/processed_sync_smooth] [HOLE_TOP=0.05] \
+        python docs/results/gpu_session32/insert_worlds.py <checkpoint.pt> [overrides]
+"""
+import math
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import torch
+from hydra import compose, initialize_config_dir
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent / "sync_lift_session15"))
+sys.path.insert(0, str(HERE))
+from insert import INSERT, PRE_INSERT, peg_in_hole  # noqa: E402
+from policy_io import load_ppo, set_delta_goal  # noqa: E402
+
+from demobot import plugin_loader  # noqa: E402
+from demobot.app import CONF_DIR  # noqa: E402
+from demobot.envs.build import make_env  # noqa: E402
+
+
+def main() -> None:
+    ck, overrides = sys.argv[1], sys.argv[2:]
+    n = int(os.environ.get("W", "16"))
+    delta, hole_top = float(os.environ.get("DELTA_GOAL", "0.01")), float(os.environ.get("HOLE_TOP", "0.05"))
+    plugin_loader.load_builtin()
+    with initialize_config_dir(CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=["+task=sync", "sim=mujoco", "scene_file=.bench/train_sync_scene.pkl",
+                                           *overrides])
+    noise = {k: float(cfg.reset[k]) for k in ("pos_noise", "rot_noise")}
+    env = make_env(cfg, n, os.environ.get("PROCESSED", ".bench/processed_sync_smooth"),
+                   reset_cfg={"name": "initial", **noise})
+    ppo = load_ppo(env, ck)
+    set_delta_goal(env, delta)
+    base_local = np.asarray(env.sim.info.object("base").keypoints_local)
+    print(f"{ck}: {n} worlds from randomized poses ({noise}), the mean, delta_goal {1e3 * delta:.1f} mm, "
+          f"{' '.join(overrides)}")
+    at_pre = [None] * n  # (lateral, height above the top face, tilt) as the pre-insert completes
+    closest = np.full(n, np.nan)  # the insert's closest lateral offset with the peg's end at the top face
+    running = torch.ones(n, dtype=torch.bool)
+    td = env.reset()
+    for _ in range(int(env.prior.duration / env.dt * 4)):
+        td["action"] = ppo.act_inference(td["observation"])
+        seg = env.seg.clone()
+        nxt = env.step(td)["next"]
+        done = nxt["done"].reshape(-1).cpu() & running
+        rd = env.reader.read()
+        for w in range(n):
+            if not running[w]:
+                continue
+            s = int(seg[w])
+            if s not in (PRE_INSERT, INSERT):
+                continue
+            lat, dep, tilt = peg_in_hole(base_local, rd.kp["base"][w].cpu().numpy(), rd.kp["peg"][w].cpu().numpy(),
+                                         hole_top)
+            if s == PRE_INSERT and int(env.seg[w]) == INSERT:
+                at_pre[w] = (lat, -dep, tilt)
+            if s == INSERT and dep >= -2.0:
+                closest[w] = lat if np.isnan(closest[w]) else min(closest[w], lat)
+        running &= ~done
+        if not running.any():
+            break
+        td = nxt.clone()
+    reached = np.full(n, -1)  # each world's first episode's sub-goals (the env's own count, as eval reads it)
+    for f in env.stats.finished:
+        for w, k in zip(f["world"].tolist(), f["subgoals"].tolist()):
+            if reached[w] < 0:
+                reached[w] = k
+    print("  world | sub-goals | at the pre-insert's end: lateral (mm), height above the top (mm), "
+          "tilt (deg) | the insert's closest lateral at the top face (mm)")
+    for w in range(n):
+        pre = "-" if at_pre[w] is None else f"{at_pre[w][0]:5.1f}, {at_pre[w][1]:5.1f}, {at_pre[w][2]:5.1f}"
+        print(f"  {w:3d} | {reached[w]} | {pre} | {closest[w]:5.1f}")
+    done_pre = [p for p in at_pre if p is not None]
+    if done_pre:
+        med = np.median(np.array(done_pre), axis=0)
+        print(f"  {len(done_pre)} of {n} completed the pre-insert; median at its end: lateral {med[0]:.1f} mm, "
+              f"height {med[1]:.1f} mm, tilt {med[2]:.1f} deg; the insert's closest lateral at the top face, "
+              f"median {np.nanmedian(closest) if np.isfinite(closest).any() else math.nan:.1f} mm "
+              f"({int(np.isfinite(closest).sum())} got that low); the insert completed in "
+              f"{int((reached > INSERT).sum())}")
+
+
+if __name__ == "__main__":
+    main()
