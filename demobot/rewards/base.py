@@ -45,15 +45,25 @@ class RewardContext:
     def d_goal(self) -> torch.Tensor:
         return torch.linalg.norm(self.object_keypoints - self.goal_keypoints, dim=-1).mean(dim=-1)
 
-    def d_goal_in_partner(self) -> torch.Tensor | None:
+    def d_goal_in_partner(self, lateral: bool = False, keypoints=None) -> torch.Tensor | None:
         """d_goal with the object's keypoints and the sub-goal's each expressed in the partner's frame (its
         frame now, and at the sub-goal): how far the peg is from where the demo has it *relative to the hole*,
-        whatever the two are off in the world together. None where the pair has no partner."""
+        whatever the two are off in the world together. ``lateral``: only each keypoint's offset across the
+        sub-goal's peg axis (its first to its last keypoint, on the axis of an axis-symmetric peg), the part an
+        insertion must get right before the peg comes down; the offset along it is the goal terms'.
+        ``keypoints``: the indices of the object's keypoints to average over (all when None), e.g. the end that
+        leads into the hole. None where the pair has no partner."""
         if self.partner_frame is None:
             return None
         here = _in_frame(self.object_keypoints, self.partner_frame)
         goal = _in_frame(self.goal_keypoints, self.partner_goal_frame)
-        return torch.linalg.norm(here - goal, dim=-1).mean(dim=-1)
+        off = here - goal
+        if lateral:
+            axis = torch.nn.functional.normalize(goal[:, -1] - goal[:, 0], dim=-1).unsqueeze(1)  # [N,1,3]
+            off = off - (off * axis).sum(-1, keepdim=True) * axis
+        if keypoints is not None:
+            off = off[:, list(keypoints)]
+        return torch.linalg.norm(off, dim=-1).mean(dim=-1)
 
 
 def _in_frame(points: torch.Tensor, frame: torch.Tensor) -> torch.Tensor:

@@ -51,22 +51,31 @@ class Goal(RewardTerm):
 @REWARD_TERM.register("goal_relative")
 class GoalRelative(RewardTerm):
     """1 - tanh(d / std), d the peg's keypoints to the sub-goal's in the hole object's frame
-    (``RewardContext.d_goal_in_partner``); 0 for pairs that are not an assembly's peg. Not in the report.
+    (``RewardContext.d_goal_in_partner``), across the peg's axis only with ``lateral``; 0 for pairs that are
+    not an assembly's peg. Not in the report.
 
     The absolute goal term scores each object against its own goal, so a peg 2 mm off its goal beside a base
     6 mm off can be 5.5 mm off the hole's axis, with 1 mm of clearance: sync's 9,182 completes the pre-insert
-    so at 1 cm and then sits on the rim for the insert's whole 5 s (docs/results/gpu_session32/insert.py).
-    This term scores what the insertion needs, the two parts' relative pose.
+    so at 1 cm and then comes down on the rim for the insert's whole 5 s (docs/results/gpu_session32/). This
+    term scores what the insertion needs, the two parts' relative pose. ``lateral`` (the config's default):
+    while the peg is above the hole, the insert's goal is ~4 cm further down its axis and the full distance
+    saturates the tanh at std 1 cm whatever the peg's offset across it; the lateral one is the centring.
+    ``keypoints`` (the config's [0], the peg's lower end): averaged over all three, the offset is mostly the
+    tilt the rim presses the peg to (20-25 deg); the end's offset is what decides whether it goes in (8,762's
+    passes within 0.6 mm of the axis at the top face and 6 of 64 insert; 9,182's stays 5.6 mm off).
     """
 
-    def __init__(self, std: float = 0.01, **kw):
+    def __init__(self, std: float = 0.01, lateral: bool = False, keypoints=None, **kw):
         super().__init__(**kw)
         if std <= 0:
             raise ValueError(f"goal_relative.std must be positive, got {std}")
-        self.std = float(std)
+        if keypoints is not None and (not len(keypoints) or min(int(k) for k in keypoints) < 0):
+            raise ValueError(f"goal_relative.keypoints must be null or non-empty keypoint indices, got {keypoints}")
+        self.std, self.lateral = float(std), bool(lateral)
+        self.keypoints = None if keypoints is None else [int(k) for k in keypoints]
 
     def value(self, ctx: RewardContext) -> torch.Tensor:
-        d = ctx.d_goal_in_partner()
+        d = ctx.d_goal_in_partner(self.lateral, self.keypoints)
         if d is None:
             return torch.zeros(ctx.stage.shape, device=ctx.stage.device)
         return 1 - torch.tanh(d / self.std)

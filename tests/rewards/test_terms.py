@@ -126,3 +126,24 @@ def test_goal_relative_scores_the_peg_in_the_holes_frame(ctx, builtin):
     assert rel.value(ctx).tolist() == [0.0, 0.0]
     with pytest.raises(ValueError, match="std"):
         build("goal_relative", std=0.0)
+
+
+def test_goal_relative_lateral_scores_the_offset_across_the_pegs_axis_of_the_chosen_keypoints(ctx, builtin):
+    """The peg 4 cm above its sub-goal along its axis and 3 mm across it (coming down on the hole): the full
+    relative distance saturates the tanh, the lateral one reads the 3 mm. Tilted about its lower end, only the
+    keypoints above it move across: ``keypoints=[0]`` (the lower end) reads 0."""
+    hole = torch.tensor([[-0.04, -0.04, 0.0], [0.04, -0.04, 0.0], [-0.04, 0.04, 0.0]]).expand(2, -1, -1)
+    peg = torch.tensor([[0.0, 0.0, 0.01], [0.0, 0.0, 0.06], [0.0, 0.0, 0.11]])
+    ctx.goal_keypoints, ctx.partner_frame, ctx.partner_goal_frame = peg.expand(2, -1, -1), hole, hole
+    tilt = torch.tensor([[0.0, 0.0, 0.0], [0.05 * math.sin(0.2), 0.0, 0.05 * (math.cos(0.2) - 1)],
+                         [0.10 * math.sin(0.2), 0.0, 0.10 * (math.cos(0.2) - 1)]])
+    ctx.object_keypoints = torch.stack([peg + torch.tensor([0.003, 0.0, 0.04]), peg + tilt])
+    full, lateral = build("goal_relative", std=0.01), build("goal_relative", std=0.01, lateral=True)
+    end = build("goal_relative", std=0.01, lateral=True, keypoints=[0])
+    assert float(full.value(ctx)[0]) < 0.01
+    assert float(lateral.value(ctx)[0]) == pytest.approx(1 - math.tanh(0.3), abs=1e-5)
+    mean_across = (0.05 + 0.10) * math.sin(0.2) / 3  # the three keypoints' offsets across the axis, averaged
+    assert float(lateral.value(ctx)[1]) == pytest.approx(1 - math.tanh(mean_across / 0.01), abs=1e-5)
+    assert float(end.value(ctx)[1]) == pytest.approx(1.0, abs=1e-6)
+    with pytest.raises(ValueError, match="keypoints"):
+        build("goal_relative", keypoints=[])

@@ -3,9 +3,13 @@ reset.pos_noise / rot_noise), the checkpoint's mean action, the goal threshold a
 Each world runs one episode. For the worlds whose pre-insert completes, the peg in the base's frame at that step
 (lateral offset from the hole's axis, height of its lower end above the hole's top face, tilt; insert.py's
 measures), and in the insert the closest the peg's lower end came to the axis while at or below 2 mm above the top
-face (nan: it never got that low). Prints each world and the medians.
+face (nan: it never got that low), and the mean of the ``goal_relative`` term's value (std STD, default 0.01 m as configured; unscaled) over
+its insert steps, on the full relative distance, on the lateral one (``lateral: true``) and on the lateral one of
+the peg's lower end (``keypoints: [0]``, the config's): what
+each would pay the world's trajectory, and over the insert's steps with the peg's end 0-2 cm above the top face
+(the approach). Prints each world and the medians.
 
-    [W=16] [DELTA_GOAL=0.01] [PROCESSED=.bench/processed_sync_smooth] [HOLE_TOP=0.05] \
+    [W=16] [STD=0.01] [DELTA_GOAL=0.01] [PROCESSED=.bench/processed_sync_smooth] [HOLE_TOP=0.05] \
         python docs/results/gpu_session32/insert_worlds.py <checkpoint.pt> [overrides]
 """
 import math
@@ -26,6 +30,8 @@ from policy_io import load_ppo, set_delta_goal  # noqa: E402
 from demobot import plugin_loader  # noqa: E402
 from demobot.app import CONF_DIR  # noqa: E402
 from demobot.envs.build import make_env  # noqa: E402
+from demobot.envs.rewards import pair_context  # noqa: E402
+from demobot.rewards.terms import GoalRelative  # noqa: E402
 
 
 def main() -> None:
@@ -44,6 +50,12 @@ def main() -> None:
     base_local = np.asarray(env.sim.info.object("base").keypoints_local)
     print(f"{ck}: {n} worlds from randomized poses ({noise}), the mean, delta_goal {1e3 * delta:.1f} mm, "
           f"{' '.join(overrides)}")
+    std = float(os.environ.get("STD", "0.01"))  # goal_relative's std (conf/reward_term/goal_relative.yaml)
+    # the full relative distance, the lateral one over all keypoints, and the lateral one of the peg's lower end
+    asm = env.assembly_frame
+    terms = (GoalRelative(std=std), GoalRelative(std=std, lateral=True), GoalRelative(std=std, lateral=True, keypoints=[0]))
+    rel_sum, rel_n = np.zeros((n, 3)), np.zeros(n)  # [world, (full, lateral, lateral of the end)]
+    near_sum, near_n = np.zeros(3), 0  # the same over the steps with the peg's end within 2 cm above the top face
     at_pre = [None] * n  # (lateral, height above the top face, tilt) as the pre-insert completes
     closest = np.full(n, np.nan)  # the insert's closest lateral offset with the peg's end at the top face
     running = torch.ones(n, dtype=torch.bool)
@@ -54,6 +66,10 @@ def main() -> None:
         nxt = env.step(td)["next"]
         done = nxt["done"].reshape(-1).cpu() & running
         rd = env.reader.read()
+        ids = asm[2]
+        ctx = pair_context(rd, 1, "peg", env.prior.goals["peg"][seg], torch.zeros(n), env.prior.seg_stage[seg], {},
+                           {}, partner_frame=rd.kp["base"][:, ids], partner_goal_frame=env.prior.goals["base"][seg][:, ids])
+        r_rel = np.stack([t.value(ctx).cpu().numpy() for t in terms], 1)  # [N, 3]
         for w in range(n):
             if not running[w]:
                 continue
@@ -64,6 +80,10 @@ def main() -> None:
                                          hole_top)
             if s == PRE_INSERT and int(env.seg[w]) == INSERT:
                 at_pre[w] = (lat, -dep, tilt)
+            if s == INSERT:
+                rel_sum[w], rel_n[w] = rel_sum[w] + r_rel[w], rel_n[w] + 1
+                if -20.0 <= dep <= 0.0:
+                    near_sum, near_n = near_sum + r_rel[w], near_n + 1
             if s == INSERT and dep >= -2.0:
                 closest[w] = lat if np.isnan(closest[w]) else min(closest[w], lat)
         running &= ~done
@@ -76,10 +96,11 @@ def main() -> None:
             if reached[w] < 0:
                 reached[w] = k
     print("  world | sub-goals | at the pre-insert's end: lateral (mm), height above the top (mm), "
-          "tilt (deg) | the insert's closest lateral at the top face (mm)")
+          "tilt (deg) | the insert's closest lateral at the top face (mm) | goal_relative over the insert: full, lateral, lateral of the end")
     for w in range(n):
         pre = "-" if at_pre[w] is None else f"{at_pre[w][0]:5.1f}, {at_pre[w][1]:5.1f}, {at_pre[w][2]:5.1f}"
-        print(f"  {w:3d} | {reached[w]} | {pre} | {closest[w]:5.1f}")
+        mean = rel_sum[w] / rel_n[w] if rel_n[w] else np.full(3, math.nan)
+        print(f"  {w:3d} | {reached[w]} | {pre} | {closest[w]:5.1f} | " + ", ".join(f"{v:.3f}" for v in mean))
     done_pre = [p for p in at_pre if p is not None]
     if done_pre:
         med = np.median(np.array(done_pre), axis=0)
@@ -87,7 +108,11 @@ def main() -> None:
               f"height {med[1]:.1f} mm, tilt {med[2]:.1f} deg; the insert's closest lateral at the top face, "
               f"median {np.nanmedian(closest) if np.isfinite(closest).any() else math.nan:.1f} mm "
               f"({int(np.isfinite(closest).sum())} got that low); the insert completed in "
-              f"{int((reached > INSERT).sum())}")
+              f"{int((reached > INSERT).sum())}; goal_relative over the insert's steps, mean: full "
+              f"{rel_sum[:, 0].sum() / max(1, rel_n.sum()):.3f}, lateral {rel_sum[:, 1].sum() / max(1, rel_n.sum()):.3f}, "
+              f"lateral of the end {rel_sum[:, 2].sum() / max(1, rel_n.sum()):.3f}; over the {near_n} steps with the "
+              f"peg's end 0-2 cm above the top face: full {near_sum[0] / max(1, near_n):.3f}, lateral "
+              f"{near_sum[1] / max(1, near_n):.3f}, lateral of the end {near_sum[2] / max(1, near_n):.3f}")
 
 
 if __name__ == "__main__":
