@@ -62,7 +62,7 @@ class GoalRelative(RewardTerm):
     saturates the tanh at std 1 cm whatever the peg's offset across it; the lateral one is the centring.
     ``keypoints`` (the config's [0], the peg's lower end): averaged over all three, the offset is mostly the
     tilt the rim presses the peg to (20-25 deg); the end's offset is what decides whether it goes in (8,762's
-    passes within 0.6 mm of the axis at the top face and 6 of 64 insert; 9,182's stays 5.6 mm off).
+    passes within 0.7 mm of the axis at the top face and 6 of 64 insert; 9,182's stays 5.6 mm off).
     """
 
     def __init__(self, std: float = 0.01, lateral: bool = False, keypoints=None, **kw):
