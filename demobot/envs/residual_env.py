@@ -47,8 +47,7 @@ class ResidualEnv(EnvBase):
         self.prior = prior if cfg.motion_prior else prior.without_demo(home)
         self.subgoals = SubGoals(self.task, comps.scene, self.prior, dev, cfg.grasp_region)
         # the hole object's frame keypoints for the peg's rewards (goal_relative); None without an assembly
-        asm = assembly_frame(self.task, info)
-        self.assembly_frame = None if asm is None else (asm[0], asm[1], asm[2].to(dev))
+        self.assembly_frame = assembly_frame(self.task, info, dev)
         self.dt = cfg.decimation * float(sim.model.opt.timestep)
         S = self.prior.num_segments
         self.seg_duration = self.prior.seg_duration.to(dev)  # [S] s; computed once, read every step

@@ -18,7 +18,7 @@ from demobot.errors import ConfigError
 from demobot.rewards.base import RewardContext
 
 
-def assembly_frame(task, info) -> tuple[str, str, torch.Tensor] | None:
+def assembly_frame(task, info, device=None) -> tuple[str, str, torch.Tensor] | None:
     """(peg, hole, ids) for a task with an assembly (task.assembly: peg, hole), ids the three of the hole
     object's keypoints that span the largest triangle (its frame for ``RewardContext.d_goal_in_partner``);
     None for a task without one."""
@@ -35,7 +35,7 @@ def assembly_frame(task, info) -> tuple[str, str, torch.Tensor] | None:
     if ids is None or best < 1e-6:  # 1e-6 m^2: a triangle of millimetres would make a noisy frame
         raise ConfigError(f"task '{task.task_name}': assembly.hole '{hole}' has no three keypoints that span a "
                           f"frame (an axis-symmetric object's lie on a line)")
-    return peg, hole, torch.tensor(ids, dtype=torch.long)
+    return peg, hole, torch.tensor(ids, dtype=torch.long, device=device)
 
 
 def pair_context(rd, robot: int, obj: str, goal_keypoints, height, stage, events: dict,
@@ -61,7 +61,7 @@ def pair_rewards(env, rd, pq, seg, thresholds: dict, events: dict) -> tuple[torc
     for p, (robot, obj) in enumerate(sg.pairs):
         frames = {}
         if asm is not None and obj == asm[0]:  # the peg's pair: the hole object's frame, now and at the sub-goal
-            peg, hole, ids = asm
+            _, hole, ids = asm
             frames = {"partner_frame": rd.kp[hole][:, ids], "partner_goal_frame": env.prior.goals[hole][seg][:, ids]}
         ctx = pair_context(rd, robot, obj, env.prior.goals[obj][seg], pq.height[:, p], stage, events, thresholds,
                            reach_target=pq.reach_target[:, p], surface=sg.grasp_surface(rd, p), **frames)

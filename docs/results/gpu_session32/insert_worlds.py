@@ -19,17 +19,13 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from hydra import compose, initialize_config_dir
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "sync_lift_session15"))
 sys.path.insert(0, str(HERE))
 from insert import INSERT, PRE_INSERT, peg_in_hole  # noqa: E402
-from policy_io import load_ppo, set_delta_goal  # noqa: E402
+from policy_io import load_ppo, set_delta_goal, sync_env  # noqa: E402
 
-from demobot import plugin_loader  # noqa: E402
-from demobot.app import CONF_DIR  # noqa: E402
-from demobot.envs.build import make_env  # noqa: E402
 from demobot.envs.rewards import pair_context  # noqa: E402
 from demobot.rewards.terms import GoalRelative  # noqa: E402
 
@@ -38,21 +34,17 @@ def main() -> None:
     ck, overrides = sys.argv[1], sys.argv[2:]
     n = int(os.environ.get("W", "16"))
     delta, hole_top = float(os.environ.get("DELTA_GOAL", "0.01")), float(os.environ.get("HOLE_TOP", "0.05"))
-    plugin_loader.load_builtin()
-    with initialize_config_dir(CONF_DIR, version_base="1.3"):
-        cfg = compose("config", overrides=["+task=sync", "sim=mujoco", "scene_file=.bench/train_sync_scene.pkl",
-                                           *overrides])
-    noise = {k: float(cfg.reset[k]) for k in ("pos_noise", "rot_noise")}
-    env = make_env(cfg, n, os.environ.get("PROCESSED", ".bench/processed_sync_smooth"),
-                   reset_cfg={"name": "initial", **noise})
+    env = sync_env(n, overrides, os.environ.get("PROCESSED", ".bench/processed_sync_smooth"), noise=True)
     ppo = load_ppo(env, ck)
     set_delta_goal(env, delta)
     base_local = np.asarray(env.sim.info.object("base").keypoints_local)
+    noise = {"pos_noise": env.c.reset.pos_noise, "rot_noise": env.c.reset.rot_noise}
     print(f"{ck}: {n} worlds from randomized poses ({noise}), the mean, delta_goal {1e3 * delta:.1f} mm, "
           f"{' '.join(overrides)}")
     std = float(os.environ.get("STD", "0.01"))  # goal_relative's std (conf/reward_term/goal_relative.yaml)
     # the full relative distance, the lateral one over all keypoints, and the lateral one of the peg's lower end
     asm = env.assembly_frame
+    peg_robot = next(r for r, o in env.subgoals.pairs if o == "peg")  # goal_relative reads only the peg's pair
     terms = (GoalRelative(std=std), GoalRelative(std=std, lateral=True), GoalRelative(std=std, lateral=True, keypoints=[0]))
     rel_sum, rel_n = np.zeros((n, 3)), np.zeros(n)  # [world, (full, lateral, lateral of the end)]
     near_sum, near_n = np.zeros(3), 0  # the same over the steps with the peg's end within 2 cm above the top face
@@ -67,7 +59,7 @@ def main() -> None:
         done = nxt["done"].reshape(-1).cpu() & running
         rd = env.reader.read()
         ids = asm[2]
-        ctx = pair_context(rd, 1, "peg", env.prior.goals["peg"][seg], torch.zeros(n), env.prior.seg_stage[seg], {},
+        ctx = pair_context(rd, peg_robot, "peg", env.prior.goals["peg"][seg], torch.zeros(n), env.prior.seg_stage[seg], {},
                            {}, partner_frame=rd.kp["base"][:, ids], partner_goal_frame=env.prior.goals["base"][seg][:, ids])
         r_rel = np.stack([t.value(ctx).cpu().numpy() for t in terms], 1)  # [N, 3]
         for w in range(n):

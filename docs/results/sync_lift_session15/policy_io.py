@@ -41,14 +41,22 @@ def set_delta_goal(env, metres: float) -> None:
             cur.delta = float(metres)
 
 
-def zero_noise_env(n: int, overrides: list, processed: str = ".bench/processed_sync"):
-    """n worlds of CPU MuJoCo on the sync task, every episode from the scene's initial object poses (no
-    reset noise), from .bench's scene and ``processed`` (default .bench's processed demo), with the caller's overrides."""
+def sync_env(n: int, overrides: list, processed: str = ".bench/processed_sync", noise: bool = False):
+    """n worlds of CPU MuJoCo on the sync task from .bench's scene and ``processed`` (default .bench's processed
+    demo), with the caller's overrides; every episode from the scene's initial object poses, plus eval's reset
+    noise (reset.pos_noise / rot_noise) with ``noise``."""
     plugin_loader.load_builtin()
+    quiet = [] if noise else ["reset.pos_noise=0", "reset.rot_noise=0"]
     with initialize_config_dir(CONF_DIR, version_base="1.3"):
-        cfg = compose("config", overrides=["+task=sync", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0",
+        cfg = compose("config", overrides=["+task=sync", "sim=mujoco", *quiet,
                                            "scene_file=.bench/train_sync_scene.pkl", *overrides])
-    return make_env(cfg, n, processed, reset_cfg={"name": "initial", "pos_noise": 0.0, "rot_noise": 0.0})
+    reset = {k: float(cfg.reset[k]) for k in ("pos_noise", "rot_noise")}
+    return make_env(cfg, n, processed, reset_cfg={"name": "initial", **reset})
+
+
+def zero_noise_env(n: int, overrides: list, processed: str = ".bench/processed_sync"):
+    """``sync_env`` without reset noise: every episode from the scene's initial object poses."""
+    return sync_env(n, overrides, processed)
 
 
 def arms_zeroed(env, robots, scale: float = 0.0) -> torch.Tensor:
