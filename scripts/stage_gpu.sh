@@ -37,7 +37,9 @@ for task in ${TASKS:-sync}; do
             hydra.run.dir="$tmp/run" \
        && python3 -m demobot +task="$task" stage=process process.out_dir="$tmp/smooth" hydra.run.dir="$tmp/run")
     for kind in legacy smooth; do
-      dst=".bench/processed_${task}$([ $kind = smooth ] && echo _smooth)"
+      # (an if, not `$([ $kind = smooth ] && echo _smooth)`: that substitution's status 1 for legacy made the
+      # assignment fail and set -e stop the script before anything was copied)
+      if [ "$kind" = smooth ]; then dst=".bench/processed_${task}_smooth"; else dst=".bench/processed_${task}"; fi
       art=$(ls -d "$tmp/$kind"/*/ | head -1)
       mkdir -p "$dst" && cp "$art"/processed.* "$art"/process_report.json "$dst/"
     done
