@@ -25,7 +25,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "sync_lift_session15"))
 sys.path.insert(0, str(HERE.parent / "sync_drift_session31"))
-from drift import contact_forces  # noqa: E402
+from drift import contact_forces, touching  # noqa: E402
 from policy_io import load_ppo, set_delta_goal, zero_noise_env  # noqa: E402
 
 PRE_INSERT, INSERT = 3, 4  # sync: reach, lift, align, pre_insert, insert
@@ -80,7 +80,7 @@ def main() -> None:
             kp = {o: rd.kp[o][0].cpu().numpy() for o in ("base", "peg")}
             d = {o: 1e3 * float(np.linalg.norm(kp[o] - goals[o][seg].cpu().numpy(), axis=-1).mean()) for o in kp}
             lat, dep, tilt = peg_in_hole(base_local, kp["base"], kp["peg"], hole_top)
-            touch = " ".join(f"{g}:{f:.0f}" for g, f in sorted(contact_forces(env)["peg"].items()) if f >= 0.5) or "-"
+            touch = touching(contact_forces(env)["peg"])
             name = ["pre_insert", "insert"][seg - PRE_INSERT]
             print(f"  {name} | {t_seg * env.dt:4.2f} | {d['base']:5.1f} / {d['peg']:5.1f} | {lat:5.1f} | {dep:6.1f} | "
                   f"{tilt:5.1f} | {touch}")

@@ -3,11 +3,12 @@ training sub-goals, success and the goal threshold.
 
     python docs/results/single_arm_cpu_session33/plot_run.py   # -> run_curve.png beside this file
 """
-import csv
-import math
 from pathlib import Path
 
 import matplotlib
+
+from demobot.report.collect import read_columns
+from demobot.report.curves import seed_curve
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -17,30 +18,16 @@ RUNS = {
     "session 33 (sync's settings, 128 worlds)": HERE / "metrics_columns.csv",
     "sessions 9-10, seed 1 (64 worlds)": HERE.parent / "single_arm_cpu_session10" / "metrics_seed1_columns.csv",
 }
-
-
-def series(rows, key, scale=1.0):
-    pts = [(int(r["env_steps"]) / 1e6, float(r[key]) * scale) for r in rows if r.get(key) not in (None, "", "nan")]
-    return [p for p in pts if not math.isnan(p[1])]
-
-
-def smooth(pts, k=50):
-    # trailing mean over k iterations: one iteration's ended episodes are a handful at 64-128 worlds
-    out = []
-    for i in range(len(pts)):
-        win = [y for _, y in pts[max(0, i - k + 1): i + 1]]
-        out.append((pts[i][0], sum(win) / len(win)))
-    return out
-
+# (column, scale, trailing mean over iterations: one iteration's ended episodes are a handful at 64-128 worlds;
+# the threshold is drawn as it was)
+PANELS = (("subgoals_reached", 1.0, 50), ("success_rate", 100.0, 50), ("curriculum/delta_goal", 100.0, 1))
 
 fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
 for n, (label, path) in enumerate(RUNS.items()):
-    rows = list(csv.DictReader(open(path)))
-    for ax, key, scale in ((axes[0], "subgoals_reached", 1.0), (axes[1], "success_rate", 100.0),
-                           (axes[2], "curriculum/delta_goal", 100.0)):
-        pts = series(rows, key, scale)
-        x, y = zip(*(pts if key.startswith("curriculum") else smooth(pts)))
-        ax.plot(x, y, color=f"C{n}", label=label)
+    rows = read_columns(path, ["env_steps"] + [key for key, _, _ in PANELS])
+    for ax, (key, scale, k) in zip(axes, PANELS):
+        x, y = seed_curve(rows, smooth=k, y=key)
+        ax.plot(x / 1e6, y * scale, color=f"C{n}", label=label)
 axes[0].set_ylabel("sub-goals reached (of 5), ended episodes")
 axes[1].set_ylabel("success, ended episodes (%)")
 axes[2].set_ylabel("goal threshold (cm)")

@@ -31,6 +31,11 @@ from policy_io import load_ppo, set_delta_goal, zero_noise_env  # noqa: E402
 ALIGN = 2  # sync: reach, lift, align, pre_insert, insert
 
 
+def touching(forces: dict, min_n: float = 0.5) -> str:
+    """One object's contact_forces as "group:N ..." (groups pressing with at least min_n newtons), "-" when none."""
+    return " ".join(f"{g}:{f:.0f}" for g, f in sorted(forces.items()) if f >= min_n) or "-"
+
+
 def contact_forces(env) -> dict:
     """object name -> {body group: summed normal force, N}: every contact of the object in world 0, the other body
     grouped by its name's prefix (a robot's, another object, anything else as the table/world)."""
@@ -95,7 +100,7 @@ def main() -> None:
                 ids = arm_ids[r]
                 lag = float((rd.q[0, ids] - target[0, ids]).abs().max())
                 speed = float(qd_des[0, ids].norm()) if qd_des is not None else float("nan")
-                touch = " ".join(f"{g}:{f:.0f}" for g, f in sorted(forces[o].items()) if f >= 0.5) or "-"
+                touch = touching(forces[o])
                 cells.append(f"{1e3 * d:5.1f} / {1e3 * moved:5.1f} / {1e3 * slip:5.1f}, {lag:.3f}, {speed:.2f}, {touch}")
             print(f"  {t:5.2f} | " + " | ".join(cells))
         k += 1
