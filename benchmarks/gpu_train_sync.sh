@@ -15,14 +15,16 @@
 set -uo pipefail
 source benchmarks/gpu_common.sh
 PHASE=${PHASE:-1}; N=${N:-4096}; TRAIN_S=${TRAIN_S:-300}; EPISODES=${EPISODES:-512}
-R=${RUNS_DIR:-/tmp/runs}  # where the phases run, on the machine
-mkdir -p "$R" "${OUT:-/tmp/out}"
 # results are packed after every step, and every PACK_EVERY_S (60) s while it trains: a command cut off by its
 # time limit still returns what it finished (session 25 lost a whole call's training that way); written
 # under another name and moved, so a cut never leaves a half-written archive in $OUT
 archive="${OUT:-/tmp/out}/runs_phase$PHASE.tgz"
 pack() { tar czf "$archive.part" -C "$R" --exclude='*.pt' . && mv "$archive.part" "$archive"; }
 TASK=${TASK:-sync}
+# where the phases run, on the machine: one folder per task, so a second task on a warm machine does not go on
+# in the first's train<PHASE> (session 34's async call did, and its policy was pruned for sync's checkpoint)
+R=${RUNS_DIR:-/tmp/runs/$TASK}
+mkdir -p "$R" "${OUT:-/tmp/out}"
 common=(+task=$TASK sim=$SIM device=$DEVICE scene_file=.bench/train_${TASK}_scene.pkl train.processed=${PROCESSED:-.bench/processed_$TASK}
         hydra.output_subdir=null ${EXTRA:-})
 prev="$R/train$((PHASE - 1))"

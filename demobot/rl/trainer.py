@@ -88,6 +88,14 @@ class Trainer:
 
             raise ConfigError(f"train.resume found {path} and train.warm_start={warm} is set: give one of them")
         if path is None:
+            earlier = self.ckpt.checkpoints()
+            if earlier:  # session 34: an async warm start in sync's run folder lost its policy to the pruning
+                from demobot.errors import ConfigError
+
+                raise ConfigError(f"hydra.run.dir={self.run_dir} holds {earlier[-1].name} of an earlier run: a new run "
+                                  f"there would mix its metrics with it and keep_checkpoints (by iteration) could "
+                                  f"delete the new run's own; continue it with train.resume={self.run_dir} or give "
+                                  f"another hydra.run.dir")
             if warm:  # before the first reset, so its observations see the loaded curricula
                 self._warm_start(warm)
             self.td = self.env.reset()

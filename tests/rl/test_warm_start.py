@@ -1,7 +1,7 @@
 """A run continued on another machine from its policy-only checkpoint (train.warm_start) goes on from the
 saved optimizer, curricula and counters with fresh worlds, but for the curricula named in
 train.warm_start_fresh_curricula, which start at their configured start; giving both it and train.resume is
-an error."""
+an error, and so is a new run in a folder that holds another run's checkpoints."""
 import subprocess
 import sys
 
@@ -65,10 +65,10 @@ def test_resume_and_warm_start_together_is_a_one_line_error(sync_processed, tmp_
     _train(sync_processed, tmp_path / "first", "train.iterations=1")
     slim = _policy_file(tmp_path / "first", 1, tmp_path / "policy.pt")
 
-    def last_error_line(*continue_from):
+    def last_error_line(*continue_from, run=tmp_path / "run"):
         args = [sys.executable, "-m", "demobot", "+task=sync", "stage=train", "sim=mujoco",
                 f"train.processed={sync_processed}", "train.num_envs=1", "train.iterations=2", *continue_from,
-                f"hydra.run.dir={tmp_path}/run"]
+                f"hydra.run.dir={run}"]
         p = subprocess.run(args, cwd=ROOT, capture_output=True, text=True)
         assert p.returncode == 2
         return p.stderr.strip().splitlines()[-1]
@@ -80,3 +80,10 @@ def test_resume_and_warm_start_together_is_a_one_line_error(sync_processed, tmp_
     # a fresh curriculum the run does not have is named in the error
     last = last_error_line(f"train.warm_start={slim}", "train.warm_start_fresh_curricula=[goal_treshold]")
     assert "train.warm_start_fresh_curricula" in last and "goal_treshold" in last
+    # a fresh run or a warm start in a folder that holds another run's checkpoints would prune them by
+    # iteration (an async warm start at iteration 283 lost its own to sync's 9,322): refused, folder untouched
+    first = tmp_path / "first"
+    for extra in ((), (f"train.warm_start={slim}",)):
+        last = last_error_line(*extra, run=first)
+        assert last.startswith("demobot: error:") and f"hydra.run.dir={first}" in last and "train.resume=" in last
+    assert sorted(p.name for p in (first / "checkpoints").iterdir()) == ["ckpt_000001.pt"]

@@ -7,9 +7,10 @@ face (nan: it never got that low), and the mean of the ``goal_relative`` term's 
 its insert steps, on the full relative distance, on the lateral one (``lateral: true``) and on the lateral one of
 the peg's lower end (``keypoints: [0]``, the config's): what
 each would pay the world's trajectory, and over the insert's steps with the peg's end 0-2 cm above the top face
-(the approach). Prints each world and the medians.
+(the approach); and the tilt and time at that closest step and the deepest the peg's end got into the hole (below the
+top face within HOLE_R, default 13 mm, of the axis) in the insert. Prints each world and the medians.
 
-    [W=16] [STD=0.01] [DELTA_GOAL=0.01] [PROCESSED=.bench/processed_sync_smooth] [HOLE_TOP=0.05] \
+    [W=16] [STD=0.01] [DELTA_GOAL=0.01] [PROCESSED=.bench/processed_sync_smooth] [HOLE_TOP=0.05] [HOLE_R=0.013] \
         python docs/results/gpu_session32/insert_worlds.py <checkpoint.pt> [overrides]
 """
 import math
@@ -50,11 +51,15 @@ def main() -> None:
     near_sum, near_n = np.zeros(3), 0  # the same over the steps with the peg's end within 2 cm above the top face
     at_pre = [None] * n  # (lateral, height above the top face, tilt) as the pre-insert completes
     closest = np.full(n, np.nan)  # the insert's closest lateral offset with the peg's end at the top face
+    tilt_there = np.full(n, np.nan)  # the peg's tilt at that step (session 34: aligned pegs that do not go in)
+    t_there = np.full(n, np.nan)  # and the time into the insert segment at that step (s)
+    deepest = np.full(n, np.nan)  # the deepest the peg's end got into the hole in the insert (mm)
+    hole_r = 1e3 * float(os.environ.get("HOLE_R", "0.013"))  # the default base's: peg radius 12 mm + 1 mm clearance
     running = torch.ones(n, dtype=torch.bool)
     td = env.reset()
     for _ in range(int(env.prior.duration / env.dt * 4)):
         td["action"] = ppo.act_inference(td["observation"])
-        seg = env.seg.clone()
+        seg, seg_t = env.seg.clone(), env.seg_t.clone()
         nxt = env.step(td)["next"]
         done = nxt["done"].reshape(-1).cpu() & running
         rd = env.reader.read()
@@ -76,8 +81,10 @@ def main() -> None:
                 rel_sum[w], rel_n[w] = rel_sum[w] + r_rel[w], rel_n[w] + 1
                 if -20.0 <= dep <= 0.0:
                     near_sum, near_n = near_sum + r_rel[w], near_n + 1
-            if s == INSERT and dep >= -2.0:
-                closest[w] = lat if np.isnan(closest[w]) else min(closest[w], lat)
+            if s == INSERT and lat < hole_r:  # over the hole's footprint (beside the base, "depth" is the table's)
+                deepest[w] = dep if np.isnan(deepest[w]) else max(deepest[w], dep)
+            if s == INSERT and dep >= -2.0 and not lat >= closest[w]:  # (a nan closest: the first such step)
+                closest[w], tilt_there[w], t_there[w] = lat, tilt, float(seg_t[w])
         running &= ~done
         if not running.any():
             break
@@ -88,11 +95,14 @@ def main() -> None:
             if reached[w] < 0:
                 reached[w] = k
     print("  world | sub-goals | at the pre-insert's end: lateral (mm), height above the top (mm), "
-          "tilt (deg) | the insert's closest lateral at the top face (mm) | goal_relative over the insert: full, lateral, lateral of the end")
+          "tilt (deg) | the insert's closest lateral at the top face (mm) | goal_relative over the insert: full, lateral, "
+          "lateral of the end | at that closest step: the tilt (deg) and the time into the insert (s); the deepest the "
+          "end got into the hole (mm)")
     for w in range(n):
         pre = "-" if at_pre[w] is None else f"{at_pre[w][0]:5.1f}, {at_pre[w][1]:5.1f}, {at_pre[w][2]:5.1f}"
         mean = rel_sum[w] / rel_n[w] if rel_n[w] else np.full(3, math.nan)
-        print(f"  {w:3d} | {reached[w]} | {pre} | {closest[w]:5.1f} | " + ", ".join(f"{v:.3f}" for v in mean))
+        print(f"  {w:3d} | {reached[w]} | {pre} | {closest[w]:5.1f} | " + ", ".join(f"{v:.3f}" for v in mean)
+              + f" | {tilt_there[w]:5.1f}, {t_there[w]:4.2f}, {deepest[w]:6.1f}")
     done_pre = [p for p in at_pre if p is not None]
     if done_pre:
         med = np.median(np.array(done_pre), axis=0)
@@ -105,6 +115,13 @@ def main() -> None:
               f"lateral of the end {rel_sum[:, 2].sum() / max(1, rel_n.sum()):.3f}; over the {near_n} steps with the "
               f"peg's end 0-2 cm above the top face: full {near_sum[0] / max(1, near_n):.3f}, lateral "
               f"{near_sum[1] / max(1, near_n):.3f}, lateral of the end {near_sum[2] / max(1, near_n):.3f}")
+    aligned = closest < 1.0
+    if aligned.any():
+        print(f"  the {int(aligned.sum())} whose end came under 1 mm of the axis at the top face: tilt there, median "
+              f"{np.median(tilt_there[aligned]):.1f} deg (quartiles {np.percentile(tilt_there[aligned], 25):.1f}, "
+              f"{np.percentile(tilt_there[aligned], 75):.1f}), {np.median(t_there[aligned]):.2f} s into the insert; "
+              f"the deepest their end got, median "
+              f"{np.nanmedian(deepest[aligned]):.1f} mm (the insert's goal: ~39 mm)")
 
 
 if __name__ == "__main__":

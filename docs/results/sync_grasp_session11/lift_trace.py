@@ -17,7 +17,7 @@ from hydra import compose, initialize_config_dir
 
 from demobot import plugin_loader
 from demobot.app import CONF_DIR
-from demobot.diagnostics.prior_replay import _FLEXION, hand_forces
+from demobot.diagnostics.prior_replay import hand_forces
 from demobot.envs.build import make_env
 from demobot.scene.info import is_collider
 
@@ -31,7 +31,8 @@ def make(processed: str, overrides: list[str], close_s: float = 0.0):
                                            *scene, *overrides])
     env = make_env(cfg, 1, processed)
     names = env.sim.info.actuator_joint_names()
-    flex = [i for i, n in enumerate(names) if "/" in n and n.split("/", 1)[1] in _FLEXION]
+    # the hands' flexion actuators (RobotInfo.flexion_actuators since session 26; before, a name list here)
+    flex = sorted(int(i) for r in env.sim.info.robots for i in r.flexion_actuators())
     if close_s > 0:
         dwell(env, close_s)
     scale = float(os.environ.get("BASE_MASS_SCALE", "1"))  # a what-if only: is the grip too weak, or wrong?
