@@ -38,6 +38,10 @@ class EnvConfig:
     # segment's demo (the offset fades linearly); None: it restarts at the segment's first frame at once (the
     # report's), a jump that throws a hand a reach met early left behind (learning_log session 24)
     switch_blend_s: float | None = None
+    # the segment labels whose switch in blends (e.g. [insert]); None: every switch. The insert's alone: sync's
+    # pre-insert completes 0.12 s into its segment and the right arm's a_demo then jumps 0.23 rad, which tilts the
+    # peg on the rim (docs/results/gpu_session34/); a policy trained with the other jumps keeps them
+    switch_blend_into: list | None = None
     # rad added to the flexion joints' targets of each hand in the goal segments where it carries its object
     # (in the air at the segment's start or end, so a release on the table is left alone): a position-controlled
     # hand presses an object only as hard as its target lies inside it, and the prior's 3.4-mm squeeze
@@ -73,6 +77,9 @@ class EnvConfig:
             raise ConfigError(f"env.reach_min_phase must be in [0, 1], got {cfg.reach_min_phase}")
         if cfg.switch_blend_s is not None and cfg.switch_blend_s <= 0:
             raise ConfigError(f"env.switch_blend_s must be positive or null, got {cfg.switch_blend_s}")
+        if cfg.switch_blend_into is not None and (cfg.switch_blend_s is None or isinstance(cfg.switch_blend_into, str)):
+            raise ConfigError("env.switch_blend_into needs env.switch_blend_s and a list of segment labels, got "
+                              f"{cfg.switch_blend_into!r} with switch_blend_s={cfg.switch_blend_s}")
         if cfg.hold_squeeze is not None and cfg.hold_squeeze <= 0:
             raise ConfigError(f"env.hold_squeeze must be positive or null, got {cfg.hold_squeeze}")
         if cfg.grasp_region is not None and cfg.grasp_region <= 0:

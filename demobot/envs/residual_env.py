@@ -72,6 +72,7 @@ class ResidualEnv(EnvBase):
         self.success = torch.zeros(self.n, dtype=torch.bool, **z)
         self.top_start = torch.zeros(self.n, len(self.reader.objects), **z)  # each object's highest keypoint at reset
         self.switch_offset = torch.zeros(self.n, self.nu, **z)  # env.switch_blend_s: a_demo's offset at the last switch
+        self.blend_into = self._blend_segments()  # [S] bool: the segments whose switch in blends (switch_blend_into)
         self.stats = EpisodeStats(list(comps.rewards.terms), dev, self.n)
         # s0: the robots stand at the prior's first frame, so a_demo starts where they are
         comps.reset.set_robot_start(self.reader.qpos_adr, self.prior.q[0])
@@ -131,9 +132,22 @@ class ResidualEnv(EnvBase):
     def _blend_switch(self, before: torch.Tensor, advance: torch.Tensor) -> None:
         """env.switch_blend_s: the worlds of ``advance`` keep a_demo at ``before`` (at a switch the old segment's
         a_demo at this step's end, at a reset the robot's posture) as an offset to their segment's first frame,
-        which fades out over the blend."""
+        which fades out over the blend. Into a segment env.switch_blend_into leaves out, the offset is cleared
+        (a blend still fading from the switch before would otherwise start again at full)."""
         start = self.prior.action(self.seg, torch.zeros_like(self.seg_t), True)
-        self.switch_offset.copy_(torch.where(advance.unsqueeze(1), before - start, self.switch_offset))
+        blend = (advance & self.blend_into[self.seg]).unsqueeze(1)
+        offset = torch.where(advance.unsqueeze(1), torch.zeros((), device=self.device), self.switch_offset)
+        self.switch_offset.copy_(torch.where(blend, before - start, offset))
+
+    def _blend_segments(self) -> torch.Tensor:
+        into = self.cfg.switch_blend_into
+        labels = list(self.prior.labels)
+        if into is None:
+            return torch.ones(len(labels), dtype=torch.bool, device=self.device)
+        unknown = sorted(set(into) - set(labels))
+        if unknown:
+            raise ConfigError(f"env.switch_blend_into: {unknown} not among task '{self.task.task_name}''s segments {labels}")
+        return torch.tensor([lb in set(into) for lb in labels], dtype=torch.bool, device=self.device)
 
     def _squeeze_table(self, info) -> torch.Tensor:
         """[S, nu]: env.hold_squeeze on the flexion joints of each robot in the goal segments where it carries its

@@ -377,6 +377,27 @@ def test_switch_blend_starts_the_next_segments_prior_where_the_last_one_stood(sy
     assert torch.allclose(e.demo_action()[0], e.reader.read().q[0], atol=1e-5)
 
 
+def test_switch_blend_into_blends_only_the_named_segments_switch_and_clears_a_stale_offset(sync_processed):
+    """env.switch_blend_into=[align]: the reach -> lift switch (the test above's first-step reach) jumps as
+    without a blend, and a world entering the lift with an offset left from a blend before starts without it; a
+    label the task does not have, or the setting without switch_blend_s, is a one-line error."""
+    over = ("env.delta_reach=1.0", "env.delta_reach_rot=4.0", "reset.p_init=0.0", "env.switch_blend_s=0.2")
+    e = env_for(sync_processed, *over, "env.switch_blend_into=[align]")
+    assert e.blend_into.tolist() == [lb == "align" for lb in e.prior.labels]
+    td = e.reset()
+    e.switch_offset.fill_(0.3)  # as if a blend into the reach were still fading
+    stood = e.prior.action(e.seg, torch.full((2,), e.dt))
+    td["action"] = torch.zeros(2, e.nu)
+    e.step_and_maybe_reset(td)
+    assert e.seg.tolist() == [1, 1]
+    assert e.switch_offset.abs().max() == 0.0  # cleared, not kept at 0.3
+    assert float((e.demo_action() - stood).abs().max()) > 0.1  # the lift's first frame: the jump
+    with pytest.raises(Exception, match="switch_blend_into.*insrt"):
+        env_for(sync_processed, *over, "env.switch_blend_into=[insrt]")
+    with pytest.raises(Exception, match="switch_blend_into needs env.switch_blend_s"):
+        env_for(sync_processed, "env.switch_blend_into=[insert]")
+
+
 def test_a_lifts_reach_target_is_the_grasp_held_not_the_grasp_plus_the_lift_height(sync_processed):
     """The lift segment's keyframe has the object up in the air: its reach target (the demo's palm there relative
     to the object) is taken at the object's demo pose then, so it is the grasp's, not the lift height above it
