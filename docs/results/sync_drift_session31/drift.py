@@ -36,10 +36,10 @@ def touching(forces: dict, min_n: float = 0.5) -> str:
     return " ".join(f"{g}:{f:.0f}" for g, f in sorted(forces.items()) if f >= min_n) or "-"
 
 
-def contact_forces(env) -> dict:
-    """object name -> {body group: summed normal force, N}: every contact of the object in world 0, the other body
+def contact_forces(env, world: int = 0) -> dict:
+    """object name -> {body group: summed normal force, N}: every contact of the object in ``world``, the other body
     grouped by its name's prefix (a robot's, another object, anything else as the table/world)."""
-    m, d, info = env.sim.model, env.sim.datas[0], env.sim.info
+    m, d, info = env.sim.model, env.sim.datas[world], env.sim.info
     objs = {o.body: o.name for o in info.objects}
     robots = [r.name for r in info.robots]
     out = {n: {} for n in objs.values()}
