@@ -143,8 +143,15 @@ class Trainer:
                 cur.load_state_dict(curricula[k])
             # fresh worlds move in lockstep at first: their first ended segments are one cohort, not a rate
             cur.hold(int(self.tcfg.get("warm_start_hold") or 0))
-        log.info("warm start from %s (iteration %d, %d env steps; fresh worlds%s)", path, self.iteration,
-                 self.env_steps, f"; curricula at their start: {fresh}" if fresh else "")
+        # what each carried curriculum stands at: a curriculum.<name>.start given with a warm start does not apply
+        # to it (session 34's sync call passed goal_threshold.start=0.0155 and trained at the carried 0.82 cm)
+        carried = {k: v for name, cur in self.env.c.curricula.items() if name in curricula and name not in fresh
+                   for k, v in cur.thresholds().items()}
+        log.info("warm start from %s (iteration %d, %d env steps; fresh worlds%s%s)", path, self.iteration,
+                 self.env_steps, f"; curricula at their start: {fresh}" if fresh else "",
+                 f"; carried thresholds {', '.join(f'{k}={v:.4g}' for k, v in carried.items())} (their "
+                 f"curriculum.<name>.start does not apply; name them in train.warm_start_fresh_curricula to restart)"
+                 if carried else "")
 
     def load_state(self, state: dict) -> None:
         from demobot.rl.checkpoint import CheckpointError

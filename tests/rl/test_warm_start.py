@@ -56,6 +56,8 @@ def test_warm_start_fresh_curricula_restart_at_their_configured_start(sync_proce
     _train(sync_processed, tmp_path / "kept", "train.iterations=2", f"train.warm_start={slim}",
            "curriculum.goal_threshold.start=0.4")
     assert _goal_delta(tmp_path / "kept/checkpoints/ckpt_000002.pt") == 0.05
+    # and the log says which thresholds came across, so an ignored start is not a surprise
+    assert "carried thresholds" in (log := (tmp_path / "kept/app.log").read_text()) and "delta_goal=0.05" in log
     _train(sync_processed, tmp_path / "fresh", "train.iterations=2", f"train.warm_start={slim}",
            "curriculum.goal_threshold.start=0.4", "train.warm_start_fresh_curricula=[goal_threshold]")
     assert _goal_delta(tmp_path / "fresh/checkpoints/ckpt_000002.pt") == 0.4
