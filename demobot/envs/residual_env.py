@@ -147,7 +147,8 @@ class ResidualEnv(EnvBase):
         unknown = sorted(set(into) - set(labels))
         if unknown:
             raise ConfigError(f"env.switch_blend_into: {unknown} not among task '{self.task.task_name}''s segments {labels}")
-        return torch.tensor([lb in set(into) for lb in labels], dtype=torch.bool, device=self.device)
+        into = set(into)
+        return torch.tensor([lb in into for lb in labels], dtype=torch.bool, device=self.device)
 
     def _squeeze_table(self, info) -> torch.Tensor:
         """[S, nu]: env.hold_squeeze on the flexion joints of each robot in the goal segments where it carries its

@@ -21,6 +21,7 @@ from tensordict import TensorDict
 from tqdm import tqdm
 
 from demobot.components import as_dict
+from demobot.errors import ConfigError
 from demobot.rl.checkpoint import CheckpointDir, find_resume, load_checkpoint, resume_candidates
 from demobot.rl.logger import MetricsLogger, read_metrics
 from demobot.rl.ppo import PPO, PPOConfig
@@ -33,8 +34,6 @@ def ppo_config(cfg) -> PPOConfig:
     known = {f.name for f in fields(PPOConfig)}
     unknown = sorted(set(raw) - known)
     if unknown:
-        from demobot.errors import ConfigError
-
         raise ConfigError(f"ppo: unknown setting(s) {unknown}; known: {sorted(known)}")
     if "seed" in known:
         raw.setdefault("seed", int(cfg.get("seed", 0)))
@@ -43,8 +42,6 @@ def ppo_config(cfg) -> PPOConfig:
     if raw.get("action_bound") is None:  # the env's residual clip (None under ablation no_clip: no bound)
         raw["action_bound"] = (cfg.get("method") or {}).get("residual_clip")
     if raw.get("bound_loss_coef", 0.0) < 0:
-        from demobot.errors import ConfigError
-
         raise ConfigError(f"ppo.bound_loss_coef must be >= 0, got {raw['bound_loss_coef']}")
     return PPOConfig(**raw)
 
@@ -84,14 +81,10 @@ class Trainer:
         path = find_resume(self.tcfg.get("resume"), resume_candidates(self.tcfg, exclude=self.run_dir))
         warm = self.tcfg.get("warm_start")
         if path is not None and warm:
-            from demobot.errors import ConfigError
-
             raise ConfigError(f"train.resume found {path} and train.warm_start={warm} is set: give one of them")
         if path is None:
             earlier = self.ckpt.checkpoints()
             if earlier:  # session 34: an async warm start in sync's run folder lost its policy to the pruning
-                from demobot.errors import ConfigError
-
                 raise ConfigError(f"hydra.run.dir={self.run_dir} holds {earlier[-1].name} of an earlier run: a new run "
                                   f"there would mix its metrics with it and keep_checkpoints (by iteration) could "
                                   f"delete the new run's own; continue it with train.resume={self.run_dir} or give "
@@ -126,8 +119,6 @@ class Trainer:
         """Continue a run elsewhere from its policy-only checkpoint: what it learnt and where its curricula
         stood, counters included (the metrics go on from its iteration); the worlds start afresh and the
         success-gated reset's buffers refill, so this is not the bit-identical resume of ``load_state``."""
-        from demobot.errors import ConfigError
-
         fresh = list(self.tcfg.get("warm_start_fresh_curricula") or [])
         unknown = sorted(set(fresh) - set(self.env.c.curricula))
         if unknown:

@@ -1,12 +1,12 @@
 """Which of the reach's two conditions stops a single-arm policy: W randomized worlds of CPU MuJoCo (eval's reset
-noise), the checkpoint's mean action and curricula (its trained thresholds, or DELTA_REACH_ROT=<rad> instead).
+noise), the checkpoint's mean action and curricula (its trained thresholds).
 Over each world's first reach segment: the closest the palm came to its reach target (mm), the smallest palm turn
 from the demo's (deg), the closest it came while the turn was under the threshold, and how the segment ended
 (reached, or the time it ran to). A world whose palm comes within delta_reach only while turned past
 delta_reach_rot is stopped by the turn; one that never comes within delta_reach, by the position. ZERO=1: the
 prior alone (zero residual; the checkpoint only sets the curricula).
 
-    [W=20] [TASK=single_one_step] [PROCESSED=.bench/processed_single_one_step_smooth] [DELTA_REACH_ROT=<rad>] [ZERO=1] \\
+    [W=20] [TASK=single_one_step] [PROCESSED=.bench/processed_single_one_step_smooth] [ZERO=1] \\
         python docs/results/single_arm_cpu_session34/reach_gate.py <checkpoint.pt> [overrides]
 """
 import math
@@ -16,36 +16,20 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from hydra import compose, initialize_config_dir
 
 for sub in ("sync_lift_session15", "sync_drift_session31"):
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent / sub))
 from drift import contact_forces, touching  # noqa: E402
-from policy_io import load_ppo  # noqa: E402
-
-from demobot import plugin_loader  # noqa: E402
-from demobot.app import CONF_DIR  # noqa: E402
-from demobot.envs.build import make_env  # noqa: E402
-
-
-def make(task: str, n: int, processed: str, overrides: list):
-    plugin_loader.load_builtin()
-    with initialize_config_dir(CONF_DIR, version_base="1.3"):
-        cfg = compose("config", overrides=[f"+task={task}", "sim=mujoco", f"scene_file=.bench/train_{task}_scene.pkl",
-                                           *overrides])
-    reset = {k: float(cfg.reset[k]) for k in ("pos_noise", "rot_noise")}
-    return make_env(cfg, n, processed, reset_cfg={"name": "initial", **reset})
+from policy_io import load_ppo, sync_env  # noqa: E402
 
 
 def main() -> None:
     ck, overrides = sys.argv[1], sys.argv[2:]
     n, task = int(os.environ.get("W", "20")), os.environ.get("TASK", "single_one_step")
-    env = make(task, n, os.environ.get("PROCESSED", f".bench/processed_{task}_smooth"), overrides)
+    env = sync_env(n, overrides, os.environ.get("PROCESSED", f".bench/processed_{task}_smooth"), noise=True, task=task)
     ppo = load_ppo(env, ck)
     zero = os.environ.get("ZERO") == "1"
     th = env.thresholds()
-    if os.environ.get("DELTA_REACH_ROT"):
-        th["delta_reach_rot"] = float(os.environ["DELTA_REACH_ROT"])
     d_reach, d_rot = float(th["delta_reach"]), th.get("delta_reach_rot")
     rot_lim = math.inf if d_rot is None else float(d_rot)
     print(f"{ck}: {n} worlds of {task}, {'zero residual (the prior)' if zero else 'the mean'}; delta_reach {1e3 * d_reach:.0f} mm, delta_reach_rot "

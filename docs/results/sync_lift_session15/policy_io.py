@@ -41,15 +41,16 @@ def set_delta_goal(env, metres: float) -> None:
             cur.delta = float(metres)
 
 
-def sync_env(n: int, overrides: list, processed: str = ".bench/processed_sync", noise: bool = False):
-    """n worlds of CPU MuJoCo on the sync task from .bench's scene and ``processed`` (default .bench's processed
-    demo), with the caller's overrides; every episode from the scene's initial object poses, plus eval's reset
-    noise (reset.pos_noise / rot_noise) with ``noise``."""
+def sync_env(n: int, overrides: list, processed: str = ".bench/processed_sync", noise: bool = False,
+             task: str = "sync"):
+    """n worlds of CPU MuJoCo on the sync task (or ``task``) from .bench's scene and ``processed`` (default .bench's
+    processed demo), with the caller's overrides; every episode from the scene's initial object poses, plus eval's
+    reset noise (reset.pos_noise / rot_noise) with ``noise``."""
     plugin_loader.load_builtin()
     quiet = [] if noise else ["reset.pos_noise=0", "reset.rot_noise=0"]
     with initialize_config_dir(CONF_DIR, version_base="1.3"):
-        cfg = compose("config", overrides=["+task=sync", "sim=mujoco", *quiet,
-                                           "scene_file=.bench/train_sync_scene.pkl", *overrides])
+        cfg = compose("config", overrides=[f"+task={task}", "sim=mujoco", *quiet,
+                                           f"scene_file=.bench/train_{task}_scene.pkl", *overrides])
     reset = {k: float(cfg.reset[k]) for k in ("pos_noise", "rot_noise")}
     return make_env(cfg, n, processed, reset_cfg={"name": "initial", **reset})
 
