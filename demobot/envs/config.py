@@ -49,6 +49,11 @@ class EnvConfig:
     # the arm on the demo; 0.15 held it in 16 of 16 (session 26, docs/results/sync_align_session26/);
     # None: the prior's targets as they are (the report's)
     hold_squeeze: float | None = None
+    # false: a robot whose part of the task is over (it acts in no later segment: async's left arm once the base is
+    # released) gets no residual, so it follows the prior alone. Async's 292 knocks the handle over in 17 of 31
+    # randomized trials of its reach, 6 by the left hand leaving the base; with this false, 8, 2 by the left hand
+    # (docs/results/async_cpu_session35/). True: every robot's residual throughout (the report's)
+    finished_robot_residual: bool = True
     sync_window_s: float = 0.5  # B_sync: both hands' goal events this close in time
     velocity_feedforward: bool = True  # qd_des = the demo's velocity (actuator model eq.); false: qd_des = 0
     cuda_graph: bool = False  # each step and masked reset replayed as one CUDA graph (CUDA only; step_graph.py)

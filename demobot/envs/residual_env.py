@@ -58,6 +58,7 @@ class ResidualEnv(EnvBase):
         self.hand_dims = [torch.as_tensor(r.actuator_ids[r.n_arm:], dtype=torch.long, device=dev) for r in info.robots]
         self.open_pose = torch.zeros(self.nu, device=dev).clamp(self.q_lo, self.q_hi)
         self.squeeze = self._squeeze_table(info) if cfg.hold_squeeze is not None else None  # [S, nu] or None
+        self.residual_keep = None if cfg.finished_robot_residual else self._finished_robots_zeroed(info)  # [S, nu]
         self.switch_from = None if self.task.switch_segment is None else self.task.switch_segment - 1
         self.sync = "sync" in self.task.bonuses
         # per-world episode state
@@ -139,6 +140,15 @@ class ResidualEnv(EnvBase):
         offset = torch.where(advance.unsqueeze(1), torch.zeros((), device=self.device), self.switch_offset)
         self.switch_offset.copy_(torch.where(blend, before - start, offset))
 
+    def _finished_robots_zeroed(self, info) -> torch.Tensor:
+        """[S, nu]: 0 on the joints of each robot that acts in no segment from s on (its part is over), else 1."""
+        later = self.subgoals.acting.int().flip(0).cummax(0).values.flip(0)  # [S, R]: acts in segment s or after
+        keep = torch.ones(self.prior.num_segments, self.nu, device=self.device)
+        for r, robot in enumerate(info.robots):
+            dims = torch.as_tensor(robot.actuator_ids, dtype=torch.long, device=self.device)
+            keep[:, dims] = later[:, r].float().unsqueeze(1).expand(-1, len(dims))
+        return keep
+
     def _blend_segments(self) -> torch.Tensor:
         into = self.cfg.switch_blend_into
         labels = list(self.prior.labels)
@@ -177,6 +187,8 @@ class ResidualEnv(EnvBase):
         """
         clip = self.cfg.residual_clip
         delta = residual if clip is None else residual.clamp(-clip, clip)
+        if self.residual_keep is not None:  # env.finished_robot_residual=false
+            delta = delta * self.residual_keep[self.seg]
         a_demo = self.demo_action()
         wanted = a_demo + delta if self.squeeze is None else a_demo + delta + self.squeeze[self.seg]
         target = torch.minimum(torch.maximum(wanted, self.q_lo), self.q_hi)

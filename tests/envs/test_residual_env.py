@@ -447,6 +447,29 @@ def test_hold_squeeze_leaves_a_release_alone(async_processed):
     assert all(squeezed[k] == (False, True) for k in ("carry_handle", "align", "pre_insert", "insert"))
 
 
+def test_finished_robot_residual_false_puts_asyncs_left_arm_on_the_prior_after_the_release(async_processed):
+    """env.finished_robot_residual=false on async: the left robot acts in the base's segments 0-4 and in none after,
+    so from reach_handle (5) on its joints' targets are the prior's whatever the residual; the right robot, which
+    acts in 5-10, keeps its residual in every segment (also before its part starts). The default keeps all."""
+    base = ("+task=async", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0")
+    e = make_env(compose_config(*base, "env.finished_robot_residual=false"), 2, async_processed)
+    assert make_env(compose_config(*base), 1, async_processed).residual_keep is None
+    left, right = (torch.as_tensor(r.actuator_ids) for r in e.sim.info.robots)
+    arms = [torch.as_tensor(r.actuator_ids[:r.n_arm]) for r in e.sim.info.robots]  # the hands: pre_grasp's too
+    e.reset()
+    e.seg.copy_(torch.tensor([0, 5]))  # world 0 in reach_base, world 1 in reach_handle
+    e.seg_t.zero_()
+    residual = torch.full((2, e.nu), 0.1)
+    target, _ = e.targets_and_velocity(residual)
+    delta = target - e.demo_action().clamp(e.q_lo, e.q_hi)
+    free = e.demo_action() + 0.1 < e.q_hi  # joints the limit does not clamp
+    both = torch.cat(arms)
+    assert torch.allclose(delta[0, both][free[0, both]], torch.tensor(0.1), atol=1e-5)  # seg 0: both arms take it
+    assert torch.allclose(delta[1, left], torch.zeros(len(left)), atol=1e-6)  # seg 5: the left robot on the prior
+    assert free[1, arms[1]].sum() >= 5 and torch.allclose(delta[1, arms[1]][free[1, arms[1]]], torch.tensor(0.1), atol=1e-5)
+    assert e.residual_keep[:5, left].eq(1).all() and e.residual_keep[5:, left].eq(0).all() and e.residual_keep[:, right].eq(1).all()
+
+
 def test_hold_squeeze_must_be_positive(sync_processed):
     from demobot.errors import ConfigError
     with pytest.raises(ConfigError, match="env.hold_squeeze"):
@@ -458,7 +481,7 @@ def test_goal_relative_scores_the_peg_against_the_base_in_syncs_goal_segments(sy
     triangle), the term pays in the peg's pair only, and at the demo's own sub-goal poses it is at its top; 1 cm
     off, 1 - tanh(1)."""
     from demobot.envs.rewards import assembly_frame, pair_context
-    e = env_for(sync_processed, "+reward_term=goal_relative")
+    e = env_for(sync_processed, "+reward_term=[goal_relative,goal_axis]")
     peg, hole, ids = e.assembly_frame
     assert (peg, hole) == ("peg", "base") and len(set(ids.tolist())) == 3
     term = e.c.rewards.terms["goal_relative"]
@@ -468,8 +491,11 @@ def test_goal_relative_scores_the_peg_against_the_base_in_syncs_goal_segments(sy
     ctx = pair_context(e.reader.read(), 1, "peg", goal["peg"], torch.zeros(2), stage, {}, {}, **kw)
     ctx.object_keypoints = goal["peg"]  # the peg where the demo has it: relative distance 0
     assert torch.allclose(term.value(ctx), torch.ones(2), atol=1e-5)
+    axis = e.c.rewards.terms["goal_axis"]  # the upper keypoint's offset, std 2 cm
+    assert torch.allclose(axis.value(ctx), torch.ones(2), atol=1e-5)
     ctx.object_keypoints = goal["peg"] + torch.tensor([0.0, 0.01, 0.0])  # 1 cm off, the base where it should be
     assert torch.allclose(term.value(ctx), torch.full((2,), 1 - math.tanh(1.0)), atol=1e-4)
+    assert torch.allclose(axis.value(ctx), torch.full((2,), 1 - math.tanh(0.5)), atol=1e-4)
     # the base's own pair has no partner: the term is 0 there whatever the poses
     ctx = pair_context(e.reader.read(), 0, "base", goal["base"], torch.zeros(2), stage, {}, {})
     assert term.value(ctx).tolist() == [0.0, 0.0]

@@ -147,3 +147,25 @@ def test_goal_relative_lateral_scores_the_offset_across_the_pegs_axis_of_the_cho
     assert float(end.value(ctx)[1]) == pytest.approx(1.0, abs=1e-6)
     with pytest.raises(ValueError, match="keypoints"):
         build("goal_relative", keypoints=[])
+
+
+def test_goal_axis_config_scores_the_pegs_tilt_with_its_end_centred(ctx, builtin):
+    """conf/reward_term/goal_axis.yaml: goal_relative on the peg's upper keypoint. Sync's 10-cm peg with its lower
+    end on the hole's axis, tilted 22.7 deg about it (9,567's median at its closest step, docs/results/gpu_session35/),
+    scores 1 - tanh(0.1 sin(22.7 deg) / 0.02), 0.05; upright it scores 1; the end term reads 1 in both."""
+    import yaml
+    from pathlib import Path
+    cfg = yaml.safe_load((Path(__file__).parents[2] / "conf/reward_term/goal_axis.yaml").read_text())["goal_axis"]
+    axis, end = REWARD_TERM.build(cfg), build("goal_relative", std=0.01, lateral=True, keypoints=[0])
+    assert axis.scale == 5.0 and axis.stages == ("goal",)
+    hole = torch.tensor([[-0.04, -0.04, 0.0], [0.04, -0.04, 0.0], [-0.04, 0.04, 0.0]]).expand(2, -1, -1)
+    peg = torch.tensor([[0.0, 0.0, 0.01], [0.0, 0.0, 0.06], [0.0, 0.0, 0.11]])
+    ctx.goal_keypoints, ctx.partner_frame, ctx.partner_goal_frame = peg.expand(2, -1, -1), hole, hole
+    a = math.radians(22.7)
+    tilt = torch.tensor([[0.0, 0.0, 0.0], [0.05 * math.sin(a), 0.0, 0.05 * (math.cos(a) - 1)],
+                         [0.10 * math.sin(a), 0.0, 0.10 * (math.cos(a) - 1)]])
+    ctx.object_keypoints = torch.stack([peg + torch.tensor([0.0, 0.0, 0.02]), peg + tilt])  # upright 2 cm up; tilted
+    expected = 1 - math.tanh(0.10 * math.sin(a) / 0.02)
+    assert axis.value(ctx).tolist() == pytest.approx([1.0, expected], abs=1e-5)
+    assert 0.04 < expected < 0.06
+    assert end.value(ctx).tolist() == pytest.approx([1.0, 1.0], abs=1e-5)
