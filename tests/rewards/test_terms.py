@@ -153,8 +153,9 @@ def test_goal_axis_config_scores_the_pegs_tilt_with_its_end_centred(ctx, builtin
     """conf/reward_term/goal_axis.yaml: goal_relative on the peg's upper keypoint. Sync's 10-cm peg with its lower
     end on the hole's axis, tilted 22.7 deg about it (9,567's median at its closest step, docs/results/gpu_session35/),
     scores 1 - tanh(0.1 sin(22.7 deg) / 0.02), 0.05; upright it scores 1; the end term reads 1 in both."""
-    import yaml
     from pathlib import Path
+
+    import yaml
     cfg = yaml.safe_load((Path(__file__).parents[2] / "conf/reward_term/goal_axis.yaml").read_text())["goal_axis"]
     axis, end = REWARD_TERM.build(cfg), build("goal_relative", std=0.01, lateral=True, keypoints=[0])
     assert axis.scale == 5.0 and axis.stages == ("goal",)
