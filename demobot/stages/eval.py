@@ -86,7 +86,7 @@ def run_eval(cfg, run_dir: Path) -> dict:
     res = evaluate(env, policy, episodes, record_world=world)
     frames = res.pop("qpos_recorded")
     summary = {"stage": "eval", "task": env.task.task_name, "policy": source, "sim": env.sim.name,
-               "thresholds": env.thresholds(), **res}
+               "thresholds": env.thresholds(), "segments": list(env.prior.labels), **res}
     if cfg.eval.video:
         from demobot.utils.video import RenderUnavailable, render_qpos
 
@@ -114,5 +114,21 @@ def _markdown(s: dict) -> str:
             f"thresholds: {', '.join(_threshold(k, v) for k, v in sorted(s['thresholds'].items()))}\n\n"
             f"| sub-goals reached (mean ± std) | success rate |\n|---|---|\n"
             f"| {s['subgoals_reached_mean']:.2f} ± {s['subgoals_reached_std']:.2f} / {s['sub_goals']} | "
-            f"{100 * s['success_rate']:.0f} % |\n\nper episode: {s['per_episode']['subgoals']}\n"
+            f"{100 * s['success_rate']:.0f} % |\n\n{_where_they_stopped(s)}\nper episode: {s['per_episode']['subgoals']}\n"
             + (f"\nvideo: {Path(s['video']).name}\n" if s.get("video") else ""))
+
+
+def _where_they_stopped(s: dict) -> str:
+    """One row per number of sub-goals reached: the segment the episodes stopped in and how they ended there (the
+    segment's timeout, or early on a dropped, fallen or knocked-over object), which the mean alone hides: async's
+    292 stops at 5 of 11 in 232 of 256 trials, 115 of them early, on the handle knocked over in its reach
+    (docs/results/async_cpu_session35/)."""
+    ep, labels = s["per_episode"], s.get("segments") or []
+    rows = ["| sub-goals reached | stopped in | episodes | on the timeout | early: dropped, fallen or knocked over |",
+            "|---|---|---|---|---|"]
+    for k in sorted(set(ep["subgoals"])):
+        idx = [i for i, v in enumerate(ep["subgoals"]) if v == k]
+        where = "(succeeded)" if k >= s["sub_goals"] else (labels[k] if k < len(labels) else f"segment {k}")
+        rows.append(f"| {k} | {where} | {len(idx)} | {sum(bool(ep['timeout'][i]) for i in idx)} | "
+                    f"{sum(bool(ep['dropped'][i]) for i in idx)} |")
+    return "\n".join(rows) + "\n"
