@@ -8,8 +8,9 @@ goal_axis:
   name: goal_relative
   scale: 5.0
   stages: [goal]
-  # 1 - tanh(d / 0.02) on sync's 10-cm peg: 0.05 at 22.7 deg (d 39 mm), 0.40 at 10 deg, 0.83 at 2 deg: a slope over
-  # the whole range the insert tilts it through (goal_relative's 0.01 would be flat, 0.002, beyond 15 deg)
-  std: 0.02
+  # 1 - tanh(d / 0.03) on sync's 10-cm peg: 0.14 at 22.7 deg (d 39 mm), 0.48 at 10 deg, 0.88 at 2 deg. Its slope at
+  # 9,567's 22.7 deg is 0.014 per deg, twice std 0.02's (0.007; 0.04 at 10 deg for both); goal_relative's 0.01 is
+  # flat there (1e-4 per deg)
+  std: 0.03
   lateral: true
   keypoints: [2]

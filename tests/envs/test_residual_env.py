@@ -491,11 +491,11 @@ def test_goal_relative_scores_the_peg_against_the_base_in_syncs_goal_segments(sy
     ctx = pair_context(e.reader.read(), 1, "peg", goal["peg"], torch.zeros(2), stage, {}, {}, **kw)
     ctx.object_keypoints = goal["peg"]  # the peg where the demo has it: relative distance 0
     assert torch.allclose(term.value(ctx), torch.ones(2), atol=1e-5)
-    axis = e.c.rewards.terms["goal_axis"]  # the upper keypoint's offset, std 2 cm
+    axis = e.c.rewards.terms["goal_axis"]  # the upper keypoint's offset, std 3 cm
     assert torch.allclose(axis.value(ctx), torch.ones(2), atol=1e-5)
     ctx.object_keypoints = goal["peg"] + torch.tensor([0.0, 0.01, 0.0])  # 1 cm off, the base where it should be
     assert torch.allclose(term.value(ctx), torch.full((2,), 1 - math.tanh(1.0)), atol=1e-4)
-    assert torch.allclose(axis.value(ctx), torch.full((2,), 1 - math.tanh(0.5)), atol=1e-4)
+    assert torch.allclose(axis.value(ctx), torch.full((2,), 1 - math.tanh(1 / 3)), atol=1e-4)
     # the base's own pair has no partner: the term is 0 there whatever the poses
     ctx = pair_context(e.reader.read(), 0, "base", goal["base"], torch.zeros(2), stage, {}, {})
     assert term.value(ctx).tolist() == [0.0, 0.0]

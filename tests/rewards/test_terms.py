@@ -152,7 +152,7 @@ def test_goal_relative_lateral_scores_the_offset_across_the_pegs_axis_of_the_cho
 def test_goal_axis_config_scores_the_pegs_tilt_with_its_end_centred(ctx, builtin):
     """conf/reward_term/goal_axis.yaml: goal_relative on the peg's upper keypoint. Sync's 10-cm peg with its lower
     end on the hole's axis, tilted 22.7 deg about it (9,567's median at its closest step, docs/results/gpu_session35/),
-    scores 1 - tanh(0.1 sin(22.7 deg) / 0.02), 0.05; upright it scores 1; the end term reads 1 in both."""
+    scores 1 - tanh(0.1 sin(22.7 deg) / 0.03), 0.14; upright it scores 1; the end term reads 1 in both."""
     from pathlib import Path
 
     import yaml
@@ -166,7 +166,7 @@ def test_goal_axis_config_scores_the_pegs_tilt_with_its_end_centred(ctx, builtin
     tilt = torch.tensor([[0.0, 0.0, 0.0], [0.05 * math.sin(a), 0.0, 0.05 * (math.cos(a) - 1)],
                          [0.10 * math.sin(a), 0.0, 0.10 * (math.cos(a) - 1)]])
     ctx.object_keypoints = torch.stack([peg + torch.tensor([0.0, 0.0, 0.02]), peg + tilt])  # upright 2 cm up; tilted
-    expected = 1 - math.tanh(0.10 * math.sin(a) / 0.02)
+    expected = 1 - math.tanh(0.10 * math.sin(a) / 0.03)
     assert axis.value(ctx).tolist() == pytest.approx([1.0, expected], abs=1e-5)
-    assert 0.04 < expected < 0.06
+    assert 0.13 < expected < 0.15
     assert end.value(ctx).tolist() == pytest.approx([1.0, 1.0], abs=1e-5)
