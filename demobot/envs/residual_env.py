@@ -145,8 +145,7 @@ class ResidualEnv(EnvBase):
         later = self.subgoals.acting.int().flip(0).cummax(0).values.flip(0)  # [S, R]: acts in segment s or after
         keep = torch.ones(self.prior.num_segments, self.nu, device=self.device)
         for r, robot in enumerate(info.robots):
-            dims = torch.as_tensor(robot.actuator_ids, dtype=torch.long, device=self.device)
-            keep[:, dims] = later[:, r].float().unsqueeze(1).expand(-1, len(dims))
+            keep[:, torch.as_tensor(robot.actuator_ids, device=self.device)] = later[:, r, None].float()
         return keep
 
     def _blend_segments(self) -> torch.Tensor:

@@ -36,14 +36,19 @@ def closest_at_top(path: Path) -> np.ndarray:
     return v[np.isfinite(v)]
 
 
-def when_and_how_deep(path: Path) -> np.ndarray:
-    """[trial, (closest lateral mm, time into the insert s, deepest mm)] of the trials that got to the top face;
-    empty for an output without those columns."""
+def at_closest(path: Path) -> np.ndarray:
+    """[trial, (closest lateral mm, tilt deg, time into the insert s, deepest mm)] of the trials that got to the top
+    face; empty for an output without those columns."""
     # session 34's sixth column: "tilt, time into the insert, deepest" at that closest step (session 32's have five)
-    rows = [(float(m.group(1)), *map(float, line.split("|")[5].split(",")[1:])) for line in path.read_text().splitlines()
+    rows = [(float(m.group(1)), *map(float, line.split("|")[5].split(","))) for line in path.read_text().splitlines()
             if (m := ROW.match(line)) and len(line.split("|")) == 6]
-    a = np.asarray(rows).reshape(-1, 3)
+    a = np.asarray(rows).reshape(-1, 4)
     return a[np.isfinite(a[:, 0])]
+
+
+def when_and_how_deep(path: Path) -> np.ndarray:
+    """[trial, (closest lateral mm, time into the insert s, deepest mm)]: ``at_closest`` without the tilt."""
+    return at_closest(path)[:, [0, 2, 3]]
 
 
 def main() -> None:

@@ -14,21 +14,13 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "gpu_session34"))
-from plot_insert import ROW, closest_at_top, when_and_how_deep  # noqa: E402
+from plot_insert import at_closest, closest_at_top, when_and_how_deep  # noqa: E402
 
 RUNS = {  # label: insert_worlds.py's output
     "9,439 (session 34)": HERE.parent / "gpu_session34/precision/insert_worlds_9439_1cm.txt",
     "9,567 ($X7, 128 it)": HERE / "precision/insert_worlds_9567_1cm.txt",
     "9,546 ($X7 + blend into insert, 107 it)": HERE / "precision/insert_worlds_9546_blend_1cm.txt",
 }
-
-
-def tilt_at_closest(path: Path) -> np.ndarray:
-    """The peg's tilt (deg) at the closest step, of the trials that got to the top face."""
-    rows = [(float(m.group(1)), float(line.split("|")[5].split(",")[0])) for line in path.read_text().splitlines()
-            if (m := ROW.match(line)) and len(line.split("|")) == 6]
-    a = np.asarray(rows).reshape(-1, 2)
-    return a[np.isfinite(a[:, 0]), 1]
 
 
 def main() -> None:
@@ -38,7 +30,7 @@ def main() -> None:
 
     fig, (left, mid, right) = plt.subplots(1, 3, figsize=(17, 4.5))
     for i, (label, path) in enumerate(RUNS.items()):
-        v, tilt, a = np.sort(closest_at_top(path)), tilt_at_closest(path), when_and_how_deep(path)
+        v, tilt, a = np.sort(closest_at_top(path)), at_closest(path)[:, 1], when_and_how_deep(path)
         q = np.percentile(v, [25, 50, 75])
         deep = np.nan_to_num(a[:, 2], nan=-2.0)
         print(f"{label}: {len(v)} at the top face, closest quartiles {q[0]:.1f} / {q[1]:.1f} / {q[2]:.1f} mm, under 1 mm "

@@ -2,7 +2,8 @@
 checkpoint's mean action and curricula (its trained thresholds).
 Over each world's reach segment SEG (default: the task's first reach; async's handle: SEG=5), for its acting pair: the closest the palm came to its reach target (mm), the smallest palm turn
 from the demo's (deg), the closest it came while the turn was under the threshold, and how the segment ended
-(reached; or the time it ran to, and "toppled" where the episode ended on env.topple_drop, the object knocked over). A world whose palm comes within delta_reach only while turned past
+(reached; or the time it ran to, and "early" where the episode ended before the segment's timeout: an object dropped,
+fallen or knocked over, or a fault; async_cpu_session35/handle_topple.py says which). A world whose palm comes within delta_reach only while turned past
 delta_reach_rot is stopped by the turn; one that never comes within delta_reach, by the position. ZERO=1: the
 prior alone (zero residual; the checkpoint only sets the curricula).
 
@@ -51,7 +52,7 @@ def main() -> None:
     arm = torch.as_tensor(robot.actuator_ids[:robot.n_arm])
     obj = env.subgoals.pairs[pairs[0]][1]  # the acting pair's object (single-arm: the peg)
     print(f"  segment {seg}: {obj} by {robot.name}")
-    toppled = np.zeros(n, dtype=bool)  # the episode ended in the segment before its timeout, not reached
+    early = np.zeros(n, dtype=bool)  # the episode ended in the segment before its timeout, not reached
     seg_timeout = float(env.seg_timeout[seg])
     reached = np.zeros(n, dtype=bool)
     running = torch.ones(n, dtype=torch.bool)
@@ -77,7 +78,7 @@ def main() -> None:
                 best_both[w] = min(best_both[w], 1e3 * d[w])
             if int(env.seg[w]) != seg or bool(done[w]):
                 ended[w], reached[w], at_clip[w] = float(t_before[w]) + env.dt, int(env.seg[w]) == seg + 1, pinned[w]
-                toppled[w] = bool(done[w]) and not reached[w] and float(t_before[w]) + env.dt <= seg_timeout
+                early[w] = bool(done[w]) and not reached[w] and float(t_before[w]) + env.dt <= seg_timeout
                 touch[w] = touching(contact_forces(env, w)[obj])
                 running[w] = False
         if not running.any():
@@ -87,15 +88,15 @@ def main() -> None:
           f"threshold (mm) | arm joints at the residual's clip ({clip} rad) as it ended | contacts on the {obj} then (N)")
     got = ~np.isnan(ended)  # the worlds whose episode got to segment SEG
     for w in np.flatnonzero(got):
-        how = "yes" if reached[w] else ("no, toppled" if toppled[w] else "no ")
+        how = "yes" if reached[w] else ("no, early" if early[w] else "no ")
         print(f"  {w:3d} | {how:3s} | {ended[w]:5.2f} | {best_d[w]:6.1f} | {best_rot[w]:5.1f} | "
               f"{best_both[w]:6.1f} | {at_clip[w]} of {len(arm)} | {touch[w]}")
-    reached, toppled, best_d = reached[got], toppled[got], best_d[got]
-    miss = ~reached & ~toppled  # ran to the timeout
+    reached, early, best_d = reached[got], early[got], best_d[got]
+    miss = ~reached & ~early  # ran to the timeout
     by_turn = miss & (best_d < 1e3 * d_reach)  # near enough at some step, but only turned past the threshold
     never = miss & ~by_turn
-    print(f"  {int(got.sum())} of {n} got to segment {seg}; {int(reached.sum())} reached; {int(toppled.sum())} ended early with the "
-          f"{obj} knocked over (env.topple_drop); of the {int(miss.sum())} that ran to the timeout, {int(by_turn.sum())} came "
+    print(f"  {int(got.sum())} of {n} got to segment {seg}; {int(reached.sum())} reached; {int(early.sum())} ended early (an object dropped, "
+          f"fallen or knocked over, or a fault); of the {int(miss.sum())} that ran to the timeout, {int(by_turn.sum())} came "
           f"within {1e3 * d_reach:.0f} mm only turned past the threshold and {int(never.sum())} never came within it "
           f"(their closest: median {np.median(best_d[never]) if never.any() else math.nan:.1f} mm)")
 
