@@ -34,8 +34,10 @@ env:                  # the residual-RL environment (demobot/envs/config.py)
   delta_reach: 0.01   # m: the palm this close to its reach target (the demo's palm at the reach keyframe, carried with the object)
   delta_reach_rot: 0.26  # rad (15 deg): ... and turned this close to the demo palm's orientation there; null = position only (a wrist in place with the hand turned away met it: learning_log session 23)
   reach_min_phase: 0.0  # a reach counts only once its segment's clock is past this fraction of the demo's reach (0: any time, the report's)
+  goal_min_phase: 0.0   # ... and a goal sub-goal once past this fraction of its segment's demo (0: any time; early, the prior's restart jumps the arm)
   delta_lift: 0.05    # m of the object's lowest keypoint above the table
   lift_hold_s: 0.0    # s it must stay that high before grasp_and_lift is met (0: at once, the report's; a toss met it)
+  goal_hold_s: 0.0    # s d_goal must stay under delta_goal before a goal sub-goal is met (0: at once, the report's; a peg passing at 0.7 m/s met it)
   delta_goal: 0.02    # m mean keypoint distance (the goal_threshold curriculum overrides it)
   drop_height: 0.01   # m: an object this low during an in-air goal segment was dropped
   fall_height: 0.10   # m below the table top: the object left the table

@@ -22,10 +22,18 @@ class EnvConfig:
     # met seconds before the prior arrives needs an arm residual as large as the way left, which the switch
     # to the next segment's prior then throws the hand by (learning_log session 24); 0: at any time (the report's)
     reach_min_phase: float = 0.0
+    # the same for a goal sub-goal, a fraction of its segment's demo duration: sync's 9,781 met the pre-insert
+    # 0.2 s into the demo's 2 s, and the prior's restart at the insert's first frame jumped the right wrist
+    # 0.23 rad and the fingers 0.14, which turned the peg ~18 deg in the grasp (docs/results/gpu_session36/)
+    goal_min_phase: float = 0.0
     delta_lift: float = 0.05  # m of the object's lowest keypoint above the table
     # s the object must stay delta_lift up before grasp_and_lift counts as met; 0: the report's instant
     # condition, which an object tossed past 5 cm met at the toss's top (4 of 21 sync align starts, learning_log session 20)
     lift_hold_s: float = 0.0
+    # s a goal condition (d_goal < delta_goal) must hold before the goal sub-goal counts; 0: the report's instant
+    # condition, which sync's 9,697 met with the peg passing its pre-insert goal at ~0.7 m/s: stopped at the
+    # insert's start it pivoted ~20 deg in the grasp (docs/results/gpu_session36/); a keyframe is a pose at rest
+    goal_hold_s: float = 0.0
     delta_goal: float = 0.02  # m mean keypoint distance; the goal_threshold curriculum overrides it
     drop_height: float = 0.01  # m: an object this low during an in-air goal segment was dropped
     fall_height: float = 0.10  # m below the table top: the object left the table
@@ -72,14 +80,16 @@ class EnvConfig:
         cfg = cls(**merged)
         if cfg.decimation < 1:
             raise ConfigError(f"env.decimation must be >= 1, got {cfg.decimation}")
-        if cfg.lift_hold_s < 0:
-            raise ConfigError(f"env.lift_hold_s must be >= 0, got {cfg.lift_hold_s}")
+        for name in ("lift_hold_s", "goal_hold_s"):
+            if getattr(cfg, name) < 0:
+                raise ConfigError(f"env.{name} must be >= 0, got {getattr(cfg, name)}")
         if cfg.topple_drop is not None and cfg.topple_drop <= 0:
             raise ConfigError(f"env.topple_drop must be positive or null, got {cfg.topple_drop}")
         if cfg.delta_reach_rot is not None and cfg.delta_reach_rot <= 0:
             raise ConfigError(f"env.delta_reach_rot must be positive or null, got {cfg.delta_reach_rot}")
-        if not 0.0 <= cfg.reach_min_phase <= 1.0:
-            raise ConfigError(f"env.reach_min_phase must be in [0, 1], got {cfg.reach_min_phase}")
+        for name in ("reach_min_phase", "goal_min_phase"):
+            if not 0.0 <= getattr(cfg, name) <= 1.0:
+                raise ConfigError(f"env.{name} must be in [0, 1], got {getattr(cfg, name)}")
         if cfg.switch_blend_s is not None and cfg.switch_blend_s <= 0:
             raise ConfigError(f"env.switch_blend_s must be positive or null, got {cfg.switch_blend_s}")
         if cfg.switch_blend_into is not None and (cfg.switch_blend_s is None or isinstance(cfg.switch_blend_into, str)):

@@ -67,7 +67,7 @@ class ResidualEnv(EnvBase):
         self.seg_t = torch.zeros(self.n, **z)
         self.start_seg = torch.zeros(self.n, dtype=torch.long, **z)
         self.first_hit = torch.full((self.n, len(self.subgoals.pairs)), -1.0, **z)  # B_sync: time of each pair's goal
-        self.held = torch.zeros(self.n, len(self.subgoals.pairs), **z)  # s each pair's condition has held (lift_hold_s)
+        self.held = torch.zeros(self.n, len(self.subgoals.pairs), **z)  # s each pair's condition has held (lift_hold_s, goal_hold_s)
         self.ep_return = torch.zeros(self.n, **z)
         self.ep_len = torch.zeros(self.n, dtype=torch.long, **z)
         self.success = torch.zeros(self.n, dtype=torch.bool, **z)
@@ -304,21 +304,29 @@ class ResidualEnv(EnvBase):
 
     def _after_phase(self, done_seg: torch.Tensor, hit: torch.Tensor, seg: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """(done_seg, hit) with a reach counted only once the segment's clock, at this step's end, is past
-        ``env.reach_min_phase`` of the demo's reach: the prior has (nearly) arrived, so the residual is small."""
-        if self.cfg.reach_min_phase <= 0 or not self.cfg.temporal_segments:
+        ``env.reach_min_phase`` of the demo's reach, and a goal only once past ``env.goal_min_phase`` of its
+        segment: the prior has (nearly) arrived, so the residual is small and the next segment's first frame
+        is near where the prior stands (a jump there throws the hand, or turns the object in the grasp)."""
+        if (self.cfg.reach_min_phase <= 0 and self.cfg.goal_min_phase <= 0) or not self.cfg.temporal_segments:
             return done_seg, hit
-        early = self.seg_t + self.dt < self.cfg.reach_min_phase * self.seg_duration[seg] - 1e-6
-        hit = hit & ~((self.prior.seg_stage[seg] == REACH) & early).unsqueeze(1)
+        stage = self.prior.seg_stage[seg]
+        phase = torch.where(stage == REACH, self.cfg.reach_min_phase,
+                            torch.where(stage == GOAL, self.cfg.goal_min_phase, 0.0))
+        early = self.seg_t + self.dt < phase * self.seg_duration[seg] - 1e-6
+        hit = hit & ~early.unsqueeze(1)
         return self.subgoals.completed(hit, seg), hit
 
     def _held(self, done_seg: torch.Tensor, hit: torch.Tensor, seg: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(done_seg, hit) with a grasp_and_lift condition counted only once it has held ``env.lift_hold_s``
-        on end: the object carried up, not tossed past delta_lift (which the instant condition takes)."""
-        if self.cfg.lift_hold_s <= 0:
+        """(done_seg, hit) with a grasp_and_lift condition counted only once it has held ``env.lift_hold_s`` on
+        end (the object carried up, not tossed past delta_lift, which the instant condition takes) and a goal
+        condition only once it has held ``env.goal_hold_s`` (the object brought to its keyframe's pose and kept
+        there, not swept through it)."""
+        if self.cfg.lift_hold_s <= 0 and self.cfg.goal_hold_s <= 0:
             return done_seg, hit
         self.held.copy_(torch.where(hit, self.held + self.dt, torch.zeros((), device=self.device)))
-        lift = (self.prior.seg_stage[seg] == LIFT).unsqueeze(1)
-        hit = hit & (~lift | (self.held >= self.cfg.lift_hold_s - 1e-6))
+        stage = self.prior.seg_stage[seg].unsqueeze(1)
+        need = torch.where(stage == LIFT, self.cfg.lift_hold_s, torch.where(stage == GOAL, self.cfg.goal_hold_s, 0.0))
+        hit = hit & (self.held >= need - 1e-6)
         return self.subgoals.completed(hit, seg), hit
 
     def _step_tensors(self, action: torch.Tensor) -> tuple:

@@ -28,7 +28,7 @@ def test_the_guard_catches_a_sync():
         torch.as_tensor(x)  # as is a tensor that already is one
 
 
-@pytest.mark.parametrize("switches", [(), ("env.switch_blend_s=0.1", "env.reach_min_phase=0.01")])
+@pytest.mark.parametrize("switches", [(), ("env.switch_blend_s=0.1", "env.reach_min_phase=0.01", "env.goal_min_phase=0.01", "env.goal_hold_s=0.02")])
 def test_step_and_masked_reset_do_not_wait_for_the_device(sync_processed, switches):
     # every hand within reach: segments advance (success-gated buffer writes, restarts from the buffer),
     # and a short segment timeout makes worlds fail and reset within a few steps

@@ -325,9 +325,53 @@ def test_lift_hold_counts_a_lift_only_once_it_has_held(sync_processed, hold_s, s
     assert bonus[-1] == pytest.approx(200.0) and sum(bonus[:-1]) == 0.0  # B_lift 100 per hand, paid once
 
 
+@pytest.mark.parametrize("hold_s, steps", [(0.0, 1), (0.1, 5)])
+def test_goal_hold_counts_a_goal_only_once_it_has_held(sync_processed, hold_s, steps):
+    """delta_goal of 10 m (the goal curriculum's start): every object meets align's goal where it lies (drop_height below the table, so lying
+    there is no drop). With goal_hold_s it must hold 0.1 s = 5 control steps before the segment completes and
+    B_goal pays; the lift's hold does not apply to it."""
+    e = env_for(sync_processed, "curriculum.goal_threshold.start=10.0", "env.drop_height=-1.0",
+                f"env.goal_hold_s={hold_s}", "env.lift_hold_s=1.0")
+    td = e.reset()
+    e.seg[:] = 2  # "align", a goal segment
+    bonus = []
+    for _ in range(steps):
+        assert e.seg.tolist() == [2, 2]
+        td["action"] = torch.zeros(2, e.nu)
+        out, td = e.step_and_maybe_reset(td)
+        bonus.append(e.stats.pop()["reward/goal_bonus"])
+    assert e.seg.tolist() == [3, 3] and e.held.eq(0).all()
+    assert bonus[-1] > 0.0 and sum(bonus[:-1]) == 0.0
+
+
 def test_lift_hold_must_not_be_negative(sync_processed):
     with pytest.raises(Exception, match="lift_hold_s"):
         env_for(sync_processed, "env.lift_hold_s=-0.1")
+    with pytest.raises(Exception, match="goal_hold_s"):
+        env_for(sync_processed, "env.goal_hold_s=-0.1")
+
+
+def test_goal_min_phase_counts_a_goal_only_once_its_segment_is_that_far_in(sync_processed):
+    """Every object meets align's goal where it lies (delta_goal 10 m, drop_height below the table); with
+    goal_min_phase=0.25 the segment completes (and B_goal pays) on the first step whose end is past a quarter
+    of the demo's align, not before; reach_min_phase does not apply to it."""
+    import math
+
+    e = env_for(sync_processed, "curriculum.goal_threshold.start=10.0", "env.drop_height=-1.0",
+                "env.goal_min_phase=0.25", "env.reach_min_phase=1.0")
+    td = e.reset()
+    e.seg[:] = 2  # "align"
+    need = math.ceil(0.25 * float(e.prior.seg_duration[2]) / e.dt - 1e-6)
+    assert need > 2
+    for step in range(1, need + 1):
+        assert e.seg.tolist() == [2, 2], step
+        td["action"] = torch.zeros(2, e.nu)
+        out, td = e.step_and_maybe_reset(td)
+        bonus = e.stats.pop()["reward/goal_bonus"]
+        assert (bonus > 0.0) == (step == need), step
+    assert e.seg.tolist() == [3, 3]
+    with pytest.raises(Exception, match="goal_min_phase"):
+        env_for(sync_processed, "env.goal_min_phase=1.5")
 
 
 def test_reach_min_phase_counts_a_reach_only_once_the_prior_has_nearly_arrived(sync_processed):
