@@ -308,40 +308,36 @@ def test_grasp_region_keeps_the_surface_the_demos_fingertips_held(sync_processed
     assert torch.cdist(on_block[None, None], rd.surface["base"]).min() < 0.02  # 512 random samples: ~1.5 cm apart
 
 
-@pytest.mark.parametrize("hold_s, steps", [(0.0, 1), (0.1, 5)])
-def test_lift_hold_counts_a_lift_only_once_it_has_held(sync_processed, hold_s, steps):
-    """delta_lift below the table: every object meets the lift condition where it lies. With lift_hold_s it
-    must hold that long (0.1 s = 5 control steps of 0.02 s) before the segment completes and B_lift pays."""
-    e = env_for(sync_processed, "env.delta_lift=-1.0", f"env.lift_hold_s={hold_s}")
-    td = e.reset()
-    e.seg[:] = 1  # "lift"
-    bonus = []
-    for _ in range(steps):
-        assert e.seg.tolist() == [1, 1]
-        td["action"] = torch.zeros(2, e.nu)
-        out, td = e.step_and_maybe_reset(td)
-        bonus.append(e.stats.pop()["reward/lift_bonus"])
-    assert e.seg.tolist() == [2, 2] and e.held.eq(0).all()  # advanced on the last step; the hold restarts
-    assert bonus[-1] == pytest.approx(200.0) and sum(bonus[:-1]) == 0.0  # B_lift 100 per hand, paid once
+# (segment, its condition met where the objects lie, the hold under test, the other stage's hold, bonus key)
+_HOLDS = {
+    # delta_lift below the table; the goal's hold must not apply to a lift
+    "lift": (1, ["env.delta_lift=-1.0"], "lift_hold_s", "env.goal_hold_s=1.0", "reward/lift_bonus"),
+    # delta_goal of 10 m (the goal curriculum's start) and drop_height below the table (lying there is no drop);
+    # the lift's hold must not apply to align, a goal segment
+    "goal": (2, ["curriculum.goal_threshold.start=10.0", "env.drop_height=-1.0"], "goal_hold_s", "env.lift_hold_s=1.0",
+             "reward/goal_bonus"),
+}
 
 
+@pytest.mark.parametrize("stage", sorted(_HOLDS))
 @pytest.mark.parametrize("hold_s, steps", [(0.0, 1), (0.1, 5)])
-def test_goal_hold_counts_a_goal_only_once_it_has_held(sync_processed, hold_s, steps):
-    """delta_goal of 10 m (the goal curriculum's start): every object meets align's goal where it lies (drop_height below the table, so lying
-    there is no drop). With goal_hold_s it must hold 0.1 s = 5 control steps before the segment completes and
-    B_goal pays; the lift's hold does not apply to it."""
-    e = env_for(sync_processed, "curriculum.goal_threshold.start=10.0", "env.drop_height=-1.0",
-                f"env.goal_hold_s={hold_s}", "env.lift_hold_s=1.0")
+def test_hold_counts_a_sub_goal_only_once_it_has_held(sync_processed, stage, hold_s, steps):
+    """Every object meets the segment's condition where it lies. With lift_hold_s (goal_hold_s) it must hold
+    that long (0.1 s = 5 control steps of 0.02 s) before the segment completes and B_lift (B_goal) pays."""
+    seg, met, name, other, key = _HOLDS[stage]
+    e = env_for(sync_processed, *met, f"env.{name}={hold_s}", other)
     td = e.reset()
-    e.seg[:] = 2  # "align", a goal segment
+    e.seg[:] = seg
     bonus = []
     for _ in range(steps):
-        assert e.seg.tolist() == [2, 2]
+        assert e.seg.tolist() == [seg, seg]
         td["action"] = torch.zeros(2, e.nu)
         out, td = e.step_and_maybe_reset(td)
-        bonus.append(e.stats.pop()["reward/goal_bonus"])
-    assert e.seg.tolist() == [3, 3] and e.held.eq(0).all()
-    assert bonus[-1] > 0.0 and sum(bonus[:-1]) == 0.0
+        bonus.append(e.stats.pop()[key])
+    assert e.seg.tolist() == [seg + 1, seg + 1] and e.held.eq(0).all()  # advanced on the last step; the hold restarts
+    assert bonus[-1] > 0.0 and sum(bonus[:-1]) == 0.0  # paid once
+    if stage == "lift":
+        assert bonus[-1] == pytest.approx(200.0)  # B_lift 100 per hand
 
 
 def test_lift_hold_must_not_be_negative(sync_processed):
