@@ -25,7 +25,7 @@ from demobot.envs.prior import MotionPrior
 from demobot.envs.readout import SceneReader
 from demobot.envs.rewards import assembly_frame, pair_rewards
 from demobot.envs.step_graph import CapturedCall
-from demobot.envs.subgoals import GOAL, LIFT, REACH, SubGoals
+from demobot.envs.subgoals import GOAL, SubGoals
 from demobot.errors import ConfigError
 from demobot.tasks.spec import STAGE_TYPES
 
@@ -52,6 +52,13 @@ class ResidualEnv(EnvBase):
         S = self.prior.num_segments
         self.seg_duration = self.prior.seg_duration.to(dev)  # [S] s; computed once, read every step
         self.seg_timeout = cfg.segment_timeout * self.seg_duration + cfg.timeout_pad_s  # [S]
+        # [S], by each segment's stage: the earliest time in it its sub-goal counts (reach_min_phase, goal_min_phase
+        # of the demo's segment) and how long its condition must hold (lift_hold_s, goal_hold_s)
+        def by_stage(values: dict) -> torch.Tensor:
+            return torch.tensor([float(values.get(st, 0.0)) for st in STAGE_TYPES], device=dev)[self.prior.seg_stage]
+
+        self.seg_min_t = by_stage({"reach": cfg.reach_min_phase, "goal": cfg.goal_min_phase}) * self.seg_duration
+        self.seg_hold = by_stage({"grasp_and_lift": cfg.lift_hold_s, "goal": cfg.goal_hold_s})
         self.episode_timeout = cfg.segment_timeout * self.prior.duration + cfg.timeout_pad_s
         rng = torch.as_tensor(info.joint_range, dtype=torch.float32, device=dev)
         self.q_lo, self.q_hi = rng[:, 0], rng[:, 1]
@@ -309,10 +316,7 @@ class ResidualEnv(EnvBase):
         is near where the prior stands (a jump there throws the hand, or turns the object in the grasp)."""
         if (self.cfg.reach_min_phase <= 0 and self.cfg.goal_min_phase <= 0) or not self.cfg.temporal_segments:
             return done_seg, hit
-        stage = self.prior.seg_stage[seg]
-        phase = torch.where(stage == REACH, self.cfg.reach_min_phase,
-                            torch.where(stage == GOAL, self.cfg.goal_min_phase, 0.0))
-        early = self.seg_t + self.dt < phase * self.seg_duration[seg] - 1e-6
+        early = self.seg_t + self.dt < self.seg_min_t[seg] - 1e-6
         hit = hit & ~early.unsqueeze(1)
         return self.subgoals.completed(hit, seg), hit
 
@@ -324,9 +328,7 @@ class ResidualEnv(EnvBase):
         if self.cfg.lift_hold_s <= 0 and self.cfg.goal_hold_s <= 0:
             return done_seg, hit
         self.held.copy_(torch.where(hit, self.held + self.dt, torch.zeros((), device=self.device)))
-        stage = self.prior.seg_stage[seg].unsqueeze(1)
-        need = torch.where(stage == LIFT, self.cfg.lift_hold_s, torch.where(stage == GOAL, self.cfg.goal_hold_s, 0.0))
-        hit = hit & (self.held >= need - 1e-6)
+        hit = hit & (self.held >= self.seg_hold[seg].unsqueeze(1) - 1e-6)
         return self.subgoals.completed(hit, seg), hit
 
     def _step_tensors(self, action: torch.Tensor) -> tuple:

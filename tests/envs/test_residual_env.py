@@ -347,46 +347,43 @@ def test_lift_hold_must_not_be_negative(sync_processed):
         env_for(sync_processed, "env.goal_hold_s=-0.1")
 
 
-def test_goal_min_phase_counts_a_goal_only_once_its_segment_is_that_far_in(sync_processed):
-    """Every object meets align's goal where it lies (delta_goal 10 m, drop_height below the table); with
-    goal_min_phase=0.25 the segment completes (and B_goal pays) on the first step whose end is past a quarter
-    of the demo's align, not before; reach_min_phase does not apply to it."""
+# (segment, its condition met from the start, the min phase under test and its value, the other stage's, bonus key)
+_MIN_PHASES = {
+    # every hand within reach; the goal's min phase must not apply to a reach
+    "reach": (0, ["env.delta_reach=1.0", "env.delta_reach_rot=4.0"], "reach_min_phase", 0.5, "env.goal_min_phase=1.0",
+              "reward/reach_bonus"),
+    # every object at align's goal where it lies (delta_goal 10 m, drop_height below the table); the reach's min
+    # phase must not apply to align, a goal segment
+    "goal": (2, ["curriculum.goal_threshold.start=10.0", "env.drop_height=-1.0"], "goal_min_phase", 0.25,
+             "env.reach_min_phase=1.0", "reward/goal_bonus"),
+}
+
+
+@pytest.mark.parametrize("stage", sorted(_MIN_PHASES))
+def test_min_phase_counts_a_sub_goal_only_once_its_segment_is_that_far_in(sync_processed, stage):
+    """The segment's condition holds from the start; with reach_min_phase=0.5 (goal_min_phase=0.25) the segment
+    completes (and its bonus pays) on the first step whose end is past that fraction of the demo's segment, not
+    before."""
     import math
 
-    e = env_for(sync_processed, "curriculum.goal_threshold.start=10.0", "env.drop_height=-1.0",
-                "env.goal_min_phase=0.25", "env.reach_min_phase=1.0")
+    seg, met, name, phase, other, key = _MIN_PHASES[stage]
+    e = env_for(sync_processed, *met, f"env.{name}={phase}", other)
     td = e.reset()
-    e.seg[:] = 2  # "align"
-    need = math.ceil(0.25 * float(e.prior.seg_duration[2]) / e.dt - 1e-6)
+    e.seg[:] = seg
+    need = math.ceil(phase * float(e.prior.seg_duration[seg]) / e.dt - 1e-6)
     assert need > 2
     for step in range(1, need + 1):
-        assert e.seg.tolist() == [2, 2], step
+        assert e.seg.tolist() == [seg, seg], step
         td["action"] = torch.zeros(2, e.nu)
         out, td = e.step_and_maybe_reset(td)
-        bonus = e.stats.pop()["reward/goal_bonus"]
-        assert (bonus > 0.0) == (step == need), step
-    assert e.seg.tolist() == [3, 3]
-    with pytest.raises(Exception, match="goal_min_phase"):
-        env_for(sync_processed, "env.goal_min_phase=1.5")
-
-
-def test_reach_min_phase_counts_a_reach_only_once_the_prior_has_nearly_arrived(sync_processed):
-    """Every hand is within reach from the start; with reach_min_phase=0.5 the segment completes (and B_reach
-    pays) on the first step whose end is past half the demo's reach, not before."""
-    import math
-
-    e = env_for(sync_processed, "env.delta_reach=1.0", "env.delta_reach_rot=4.0", "env.reach_min_phase=0.5")
-    td = e.reset()
-    need = math.ceil(0.5 * float(e.prior.seg_duration[0]) / e.dt - 1e-6)
-    assert need > 2
-    for step in range(1, need + 1):
-        assert e.seg.tolist() == [0, 0], step
-        td["action"] = torch.zeros(2, e.nu)
-        out, td = e.step_and_maybe_reset(td)
-        assert e.stats.pop()["reward/reach_bonus"] == (pytest.approx(100.0) if step == need else 0.0)
-    assert e.seg.tolist() == [1, 1]
-    with pytest.raises(Exception, match="reach_min_phase"):
-        env_for(sync_processed, "env.reach_min_phase=1.5")
+        bonus = e.stats.pop()[key]
+        if step < need:
+            assert bonus == 0.0, step
+        else:
+            assert bonus > 0.0 and (stage != "reach" or bonus == pytest.approx(100.0))  # B_reach 100
+    assert e.seg.tolist() == [seg + 1, seg + 1]
+    with pytest.raises(Exception, match=name):
+        env_for(sync_processed, f"env.{name}=1.5")
 
 
 def test_switch_blend_starts_the_next_segments_prior_where_the_last_one_stood(sync_processed):
