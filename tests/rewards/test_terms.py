@@ -170,3 +170,28 @@ def test_goal_axis_config_scores_the_pegs_tilt_with_its_end_centred(ctx, builtin
     assert axis.value(ctx).tolist() == pytest.approx([1.0, expected], abs=1e-5)
     assert 0.13 < expected < 0.15
     assert end.value(ctx).tolist() == pytest.approx([1.0, 1.0], abs=1e-5)
+
+
+def test_goal_depth_config_pays_the_depth_in_the_hole_not_the_hole_lowered_to_the_peg(ctx, builtin):
+    """conf/reward_term/goal_depth.yaml: goal_relative's full offset of the peg's lower end, std 3 cm. World 0: the
+    peg 2 cm short of its sub-goal in the hole, the hole at its goal; world 1: the peg at its own goal in the world
+    and the hole 2 cm below its goal (sync's 10,504 lowers the base ~2 cm under a peg stuck ~1.5 cm short,
+    docs/results/gpu_session37/). Both read 1 - tanh(2/3), 0.42, where the peg's absolute goal term reads 1 in
+    world 1; at the sub-goal it reads 1."""
+    from pathlib import Path
+
+    import yaml
+    cfg = yaml.safe_load((Path(__file__).parents[2] / "conf/reward_term/goal_depth.yaml").read_text())["goal_depth"]
+    depth = REWARD_TERM.build(cfg)
+    assert depth.scale == 5.0 and depth.stages == ("goal",)
+    hole = torch.tensor([[-0.04, -0.04, 0.0], [0.04, -0.04, 0.0], [-0.04, 0.04, 0.0]])
+    peg = torch.tensor([[0.0, 0.0, 0.01], [0.0, 0.0, 0.06], [0.0, 0.0, 0.11]])
+    up = torch.tensor([0.0, 0.0, 0.02])
+    ctx.goal_keypoints, ctx.partner_goal_frame = peg.expand(2, -1, -1), hole.expand(2, -1, -1)
+    ctx.object_keypoints = torch.stack([peg + up, peg])
+    ctx.partner_frame = torch.stack([hole, hole - up])
+    expected = 1 - math.tanh(0.02 / 0.03)
+    assert depth.value(ctx).tolist() == pytest.approx([expected, expected], abs=1e-5)
+    assert float(build("goal", std=0.1).value(ctx)[1]) == pytest.approx(1.0, abs=1e-6)
+    ctx.object_keypoints, ctx.partner_frame = peg.expand(2, -1, -1), hole.expand(2, -1, -1)
+    assert depth.value(ctx).tolist() == pytest.approx([1.0, 1.0], abs=1e-6)
