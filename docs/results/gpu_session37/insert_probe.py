@@ -8,7 +8,6 @@
     freezeleft   the same for the whole left robot (arm and hand)
     sq=<rad>     env.hold_squeeze on the right hand's flexion joints in the insert set to <rad> (trained: 0.3)
     sqL=<rad>    the same on the left hand's (the base's)
-    pegfric=<mu> the peg's sliding friction set to <mu> (CPU MuJoCo's model, every segment; the scene's: 1)
     holdhand     the left hand's joint targets held, through the insert, where they were as it began
     holdleft     the same for the whole left robot (arm and hand)
 
@@ -53,9 +52,6 @@ def apply_prior_and_squeeze(env, mode: str) -> None:
         ids = list(left.actuator_ids) if mode == "freezeleft" else list(left.actuator_ids)[left.n_arm:]
         f0, f1 = int(pr.seg_start[PRE_INSERT]), int(pr.seg_end[INSERT])
         pr.q[f0:f1 + 1, ids] = pr.q[f0 + int(0.2 * pr.fps), ids].clone()
-    elif mode.startswith("pegfric="):
-        m, body = env.sim.model, env.sim.info.object("peg").body
-        m.geom_friction[m.geom_bodyid == body, 0] = float(mode[8:])
     elif mode.startswith(("sq=", "sqL=")):
         hand, value = (left, mode[4:]) if mode.startswith("sqL=") else (right, mode[3:])
         env.squeeze[INSERT, torch.as_tensor(hand.flexion_actuators())] = float(value)
