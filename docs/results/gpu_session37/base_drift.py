@@ -1,5 +1,4 @@
-"""Where the base goes in sync's insert: one world from the demo's object poses (or W worlds with eval's reset
-noise, NOISE=1), the checkpoint's mean action, the goal threshold at DELTA_GOAL. Every STRIDE control steps of the
+"""Where the base goes in sync's insert: one world from the demo's object poses, the checkpoint's mean action, the goal threshold at DELTA_GOAL. Every STRIDE control steps of the
 pre-insert and the insert, in world axes (mm): the base's and the peg's keypoint centroids minus their segment
 goal's; the peg's centroid relative to the base's minus the goal's relative one (what the insert needs: the
 peg in the hole however the base moved); each object relative to its hand's palm minus that at the pre-insert's
@@ -18,10 +17,10 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "sync_lift_session15"))
 sys.path.insert(0, str(HERE.parent / "sync_drift_session31"))
+sys.path.insert(0, str(HERE.parent / "gpu_session32"))
 from drift import contact_forces, touching  # noqa: E402
+from insert import INSERT, PRE_INSERT  # noqa: E402
 from policy_io import load_ppo, set_delta_goal, zero_noise_env  # noqa: E402
-
-PRE_INSERT, INSERT = 3, 4  # sync: reach, lift, align, pre_insert, insert
 
 
 def fmt(v: np.ndarray) -> str:

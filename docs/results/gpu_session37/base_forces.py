@@ -13,9 +13,10 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "sync_lift_session15"))
+sys.path.insert(0, str(HERE.parent / "sync_drift_session31"))
+sys.path.insert(0, str(HERE.parent / "gpu_session32"))
+from insert import INSERT  # noqa: E402
 from policy_io import load_ppo, set_delta_goal, zero_noise_env  # noqa: E402
-
-INSERT = 4  # sync: reach, lift, align, pre_insert, insert
 
 
 def forces_on(m, d, body: int, partner: int) -> tuple[np.ndarray, np.ndarray]:

@@ -30,10 +30,9 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "sync_lift_session15"))
 sys.path.insert(0, str(HERE.parent / "sync_drift_session31"))
 sys.path.insert(0, str(HERE.parent / "gpu_session32"))
-from insert import peg_in_hole  # noqa: E402
+from insert import INSERT, PRE_INSERT, peg_in_hole  # noqa: E402
 from policy_io import load_ppo, set_delta_goal, sync_env  # noqa: E402
 
-PRE_INSERT, INSERT = 3, 4  # sync: reach, lift, align, pre_insert, insert
 DELTA = 0.0067
 
 
@@ -64,14 +63,13 @@ def hold_targets(env, mode: str) -> None:
         return
     left = env.sim.info.robots[0]
     ids = torch.as_tensor(list(left.actuator_ids) if mode == "holdleft" else list(left.actuator_ids)[left.n_arm:])
-    inner, held = env.targets_and_velocity, {"q": None, "on": torch.zeros(env.n, dtype=torch.bool)}
+    inner = env.targets_and_velocity
+    held = {"q": torch.zeros(env.n, len(ids)), "on": torch.zeros(env.n, dtype=torch.bool)}
 
     def wrapped(residual):
         target, qd = inner(residual)
         ins = env.seg == INSERT
         new = ins & ~held["on"]
-        if held["q"] is None:
-            held["q"] = target[:, ids].clone()
         held["q"][new] = target[new][:, ids]
         held["on"] = ins
         target[:, ids] = torch.where(ins.unsqueeze(1), held["q"], target[:, ids])
@@ -91,6 +89,7 @@ def main() -> None:
     apply_prior_and_squeeze(env, mode)
     hold_targets(env, mode)
     g = {o: env.subgoals.prior.goals[o][INSERT].cpu().numpy() for o in ("base", "peg")}  # [K, 3]
+    base_goal_z = g["base"].mean(0)[2]  # the base goal's centroid height
     low = np.full(n, np.nan)  # the base's lowest centroid height against its goal's in the insert
     deepest = np.full(n, np.nan)  # the deepest the peg's end got into the hole (base frame, mm)
     base_local = np.asarray(env.sim.info.object("base").keypoints_local)
@@ -106,10 +105,8 @@ def main() -> None:
         nxt = env.step(td)["next"]
         rd = env.reader.read()
         kp = {o: rd.kp[o].cpu().numpy() for o in g}
-        c = {o: kp[o].mean(1) for o in g}
         d = {o: np.linalg.norm(kp[o] - g[o], axis=-1).mean(-1) for o in g}
-        gc = {o: g[o].mean(0) for o in g}  # the goal's centroids
-        low = np.where(in_insert, np.fmin(low, c["base"][:, 2] - gc["base"][2]), low)
+        low = np.where(in_insert, np.fmin(low, kp["base"].mean(1)[:, 2] - base_goal_z), low)
         for w in np.flatnonzero(in_insert):
             lat, dep, _ = peg_in_hole(base_local, kp["base"][w], kp["peg"][w], hole_top)
             if lat < hole_r:
