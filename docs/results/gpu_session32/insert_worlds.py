@@ -25,7 +25,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "sync_lift_session15"))
 sys.path.insert(0, str(HERE))
 from insert import INSERT, PRE_INSERT, peg_in_hole  # noqa: E402
-from policy_io import load_ppo, set_delta_goal, sync_env  # noqa: E402
+from policy_io import first_episodes, load_ppo, set_delta_goal, sync_env  # noqa: E402
 
 from demobot.envs.rewards import pair_context  # noqa: E402
 from demobot.rewards.terms import GoalRelative  # noqa: E402
@@ -55,13 +55,7 @@ def main() -> None:
     t_there = np.full(n, np.nan)  # and the time into the insert segment at that step (s)
     deepest = np.full(n, np.nan)  # the deepest the peg's end got into the hole in the insert (mm)
     hole_r = 1e3 * float(os.environ.get("HOLE_R", "0.013"))  # the default base's: peg radius 12 mm + 1 mm clearance
-    running = torch.ones(n, dtype=torch.bool)
-    td = env.reset()
-    for _ in range(int(env.prior.duration / env.dt * 4)):
-        td["action"] = ppo.act_inference(td["observation"])
-        seg, seg_t = env.seg.clone(), env.seg_t.clone()
-        nxt = env.step(td)["next"]
-        done = nxt["done"].reshape(-1).cpu() & running
+    for seg, seg_t, _, running in first_episodes(env, lambda td: ppo.act_inference(td["observation"])):
         rd = env.reader.read()
         ids = asm[2]
         ctx = pair_context(rd, peg_robot, "peg", env.prior.goals["peg"][seg], torch.zeros(n), env.prior.seg_stage[seg], {},
@@ -85,10 +79,6 @@ def main() -> None:
                 deepest[w] = dep if np.isnan(deepest[w]) else max(deepest[w], dep)
             if s == INSERT and dep >= -2.0 and not lat >= closest[w]:  # (a nan closest: the first such step)
                 closest[w], tilt_there[w], t_there[w] = lat, tilt, float(seg_t[w])
-        running &= ~done
-        if not running.any():
-            break
-        td = nxt.clone()
     reached = np.full(n, -1)  # each world's first episode's sub-goals (the env's own count, as eval reads it)
     for f in env.stats.finished:
         for w, k in zip(f["world"].tolist(), f["subgoals"].tolist()):

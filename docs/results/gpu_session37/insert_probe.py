@@ -31,9 +31,12 @@ sys.path.insert(0, str(HERE.parent / "sync_lift_session15"))
 sys.path.insert(0, str(HERE.parent / "sync_drift_session31"))
 sys.path.insert(0, str(HERE.parent / "gpu_session32"))
 from insert import INSERT, PRE_INSERT, peg_in_hole  # noqa: E402
-from policy_io import load_ppo, set_delta_goal, sync_env  # noqa: E402
+from policy_io import first_episodes, load_ppo, set_delta_goal, sync_env  # noqa: E402
+
+from demobot.utils.rotations import quat_apply, quat_mul  # noqa: E402
 
 DELTA = 0.0067
+CONJ = torch.tensor([1.0, -1.0, -1.0, -1.0])  # a wxyz quaternion times this: its inverse
 
 
 def residual_mask(env, mode: str) -> torch.Tensor:
@@ -79,6 +82,78 @@ def hold_targets(env, mode: str) -> None:
     env.targets_and_velocity = wrapped
 
 
+def angle_between(a: torch.Tensor, b: torch.Tensor) -> np.ndarray:
+    """[N] degrees between two [N, 4] unit quaternions' rotations."""
+    return np.degrees(2 * np.arccos(np.clip(np.abs((a * b).sum(-1).numpy()), 0, 1)))
+
+
+def probe(env, ppo, keep: torch.Tensor) -> dict:
+    """Eval's episodes of ``env`` under ``ppo``'s mean action, ``keep`` times it in the insert, to each world's first
+    done (or 4 demo lengths): per world, over its insert, the base's lowest centroid height against its goal's
+    (``low``, m), the deepest the peg's end got into the hole in the base's frame (``deepest``, mm; NaN never over
+    the hole), the largest drop of the base against the left palm and of the palm itself from the insert's first step
+    (``slip`` / ``palm_drop``, m, heights); ``grip_slip`` (m): the largest move of the base's centroid in the left
+    palm's frame from there, in world axes at the insert's first step (so a turned palm is not counted as a slip),
+    ``grip_drop`` (m) its lowest height component; ``palm_turn`` / ``grip_turn`` (deg): the palm's largest rotation
+    from its first insert step, and the base's in the palm's frame (a base that pivots in the hand); ``hit``: both objects within DELTA of the insert's goal at one step; ``goal_depth``: the goal's depth (mm)."""
+    n = env.n
+    g = {o: env.subgoals.prior.goals[o][INSERT].cpu().numpy() for o in ("base", "peg")}  # [K, 3]
+    base_goal_z = g["base"].mean(0)[2]  # the base goal's centroid height
+    out = {k: np.full(n, np.nan) for k in ("low", "deepest", "slip", "palm_drop", "grip_slip", "grip_drop", "palm_turn",
+                                           "grip_turn")}
+    first = {k: np.full(n, np.nan) for k in ("rel", "palm")}  # at each world's first insert step
+    # the base in the palm's frame, the palm's quat and the base's in the palm's frame, there
+    first_local, first_q, first_rel_q = torch.zeros(n, 3), torch.zeros(n, 4), torch.zeros(n, 4)
+    base_local = np.asarray(env.sim.info.object("base").keypoints_local)
+    hole_top, hole_r = float(os.environ.get("HOLE_TOP", "0.05")), 1e3 * float(os.environ.get("HOLE_R", "0.013"))
+    goal_depth = peg_in_hole(base_local, g["base"], g["peg"], hole_top)[1]
+    hit = np.zeros(n, bool)
+
+    def act(td):
+        a = ppo.act_inference(td["observation"])
+        return torch.where((env.seg == INSERT).unsqueeze(1), a * keep, a)
+    for seg, _, _, running in first_episodes(env, act):
+        in_insert = (seg == INSERT).numpy() & running.numpy()
+        rd = env.reader.read()
+        kp = {o: rd.kp[o].cpu().numpy() for o in g}
+        d = {o: np.linalg.norm(kp[o] - g[o], axis=-1).mean(-1) for o in g}
+        base_z, palm_z = kp["base"].mean(1)[:, 2], rd.palm[:, 0, 2].cpu().numpy()  # robot 0 (left) holds the base
+        out["low"] = np.where(in_insert, np.fmin(out["low"], base_z - base_goal_z), out["low"])
+        start = in_insert & np.isnan(first["rel"])
+        first["rel"][start], first["palm"][start] = (base_z - palm_z)[start], palm_z[start]
+        out["slip"] = np.where(in_insert, np.fmin(out["slip"], base_z - palm_z - first["rel"]), out["slip"])
+        out["palm_drop"] = np.where(in_insert, np.fmin(out["palm_drop"], palm_z - first["palm"]), out["palm_drop"])
+        q = rd.palm_quat[:, 0].cpu()
+        local = quat_apply(q * CONJ, rd.kp["base"].mean(1).cpu() - rd.palm[:, 0].cpu())  # [N, 3] in the palm's frame
+        st = torch.as_tensor(start)
+        rel_q = quat_mul(q * CONJ, rd.quat["base"].cpu())  # the base's orientation in the palm's frame
+        first_local[st], first_q[st], first_rel_q[st] = local[st], q[st], rel_q[st]
+        moved = quat_apply(first_q, local - first_local).numpy()  # world axes as the insert began
+        for k, v, f in (("grip_slip", np.linalg.norm(moved, axis=-1), np.fmax), ("grip_drop", moved[:, 2], np.fmin),
+                        ("palm_turn", angle_between(q, first_q), np.fmax),
+                        ("grip_turn", angle_between(rel_q, first_rel_q), np.fmax)):
+            out[k] = np.where(in_insert, f(out[k], v), out[k])
+        for w in np.flatnonzero(in_insert):
+            lat, dep, _ = peg_in_hole(base_local, kp["base"][w], kp["peg"][w], hole_top)
+            if lat < hole_r:
+                out["deepest"][w] = np.fmax(out["deepest"][w], dep)
+        hit |= in_insert & (d["base"] < DELTA) & (d["peg"] < DELTA)
+    return {**out, "hit": hit, "goal_depth": goal_depth}
+
+
+def summary(r: dict) -> str:
+    """insert_probe's line for ``probe``'s result (what it printed before the probe was a function)."""
+    low, n = r["low"], len(r["low"])
+    ok = ~np.isnan(low)
+    if not ok.any():
+        return f"0 of {n} reached the insert"
+    deep = np.nan_to_num(r["deepest"][ok], nan=-np.inf)  # never over the hole: not in at all
+    return (f"{ok.sum()} of {n} reached the insert; the base's lowest against its goal, median "
+            f"{1e3 * np.median(low[ok]):.1f} mm; the deepest the peg's end got into the hole, median {np.median(deep):.1f} mm "
+            f"(most {deep.max():.1f}; the goal's {r['goal_depth']:.1f}); both objects within {1e3 * DELTA:.1f} mm: {r['hit'].sum()}; "
+            f"the end within it of the goal's depth: {(deep > r['goal_depth'] - 1e3 * DELTA).sum()}")
+
+
 def main() -> None:
     ck, overrides = sys.argv[1], sys.argv[2:]
     n, mode = int(os.environ.get("W", "32")), os.environ.get("MODE", "none")
@@ -88,40 +163,7 @@ def main() -> None:
     keep = residual_mask(env, mode)
     apply_prior_and_squeeze(env, mode)
     hold_targets(env, mode)
-    g = {o: env.subgoals.prior.goals[o][INSERT].cpu().numpy() for o in ("base", "peg")}  # [K, 3]
-    base_goal_z = g["base"].mean(0)[2]  # the base goal's centroid height
-    low = np.full(n, np.nan)  # the base's lowest centroid height against its goal's in the insert
-    deepest = np.full(n, np.nan)  # the deepest the peg's end got into the hole (base frame, mm)
-    base_local = np.asarray(env.sim.info.object("base").keypoints_local)
-    hole_top, hole_r = float(os.environ.get("HOLE_TOP", "0.05")), 1e3 * float(os.environ.get("HOLE_R", "0.013"))
-    goal_depth = peg_in_hole(base_local, g["base"], g["peg"], hole_top)[1]
-    hit = np.zeros(n, bool)
-    running = torch.ones(n, dtype=torch.bool)
-    td = env.reset()
-    for _ in range(int(env.prior.duration / env.dt * 4)):
-        a = ppo.act_inference(td["observation"])
-        td["action"] = torch.where((env.seg == INSERT).unsqueeze(1), a * keep, a)
-        in_insert = (env.seg == INSERT).numpy() & running.numpy()
-        nxt = env.step(td)["next"]
-        rd = env.reader.read()
-        kp = {o: rd.kp[o].cpu().numpy() for o in g}
-        d = {o: np.linalg.norm(kp[o] - g[o], axis=-1).mean(-1) for o in g}
-        low = np.where(in_insert, np.fmin(low, kp["base"].mean(1)[:, 2] - base_goal_z), low)
-        for w in np.flatnonzero(in_insert):
-            lat, dep, _ = peg_in_hole(base_local, kp["base"][w], kp["peg"][w], hole_top)
-            if lat < hole_r:
-                deepest[w] = np.fmax(deepest[w], dep)
-        hit |= in_insert & (d["base"] < DELTA) & (d["peg"] < DELTA)
-        running &= ~nxt["done"].squeeze(-1)
-        if not running.any():
-            break
-        td = nxt.clone()
-    ok = ~np.isnan(low)
-    deep = np.nan_to_num(deepest[ok], nan=-np.inf)  # never over the hole: not in at all
-    print(f"{mode}: {ok.sum()} of {n} reached the insert; the base's lowest against its goal, median "
-          f"{1e3 * np.median(low[ok]):.1f} mm; the deepest the peg's end got into the hole, median {np.median(deep):.1f} mm "
-          f"(most {deep.max():.1f}; the goal's {goal_depth:.1f}); both objects within {1e3 * DELTA:.1f} mm: {hit.sum()}; "
-          f"the end within it of the goal's depth: {(deep > goal_depth - 1e3 * DELTA).sum()}")
+    print(f"{mode}: {summary(probe(env, ppo, keep))}")
 
 
 if __name__ == "__main__":

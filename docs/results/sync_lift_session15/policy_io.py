@@ -76,3 +76,20 @@ def gated(policy, env, in_segment, keep: torch.Tensor, add: torch.Tensor | None 
         a = policy(td)
         return torch.where(in_segment(env.seg).unsqueeze(1), a * keep if add is None else a * keep + add, a)
     return act
+
+
+def first_episodes(env, act, horizon: float = 4.0):
+    """Steps ``env`` from a reset with ``td["action"] = act(td)`` until every world's first episode is done (or
+    ``horizon`` demo lengths): per step, yields (seg, seg_t, nxt, running): the segment and its clock as the step
+    began, the step's "next" td, and [N] bool, the worlds still in their first episode as it began."""
+    running = torch.ones(env.n, dtype=torch.bool)
+    td = env.reset()
+    for _ in range(int(env.prior.duration / env.dt * horizon)):
+        td["action"] = act(td)
+        seg, seg_t = env.seg.clone(), env.seg_t.clone()
+        nxt = env.step(td)["next"]
+        yield seg, seg_t, nxt, running.clone()
+        running &= ~nxt["done"].reshape(-1).cpu()
+        if not running.any():
+            return
+        td = nxt.clone()
