@@ -74,6 +74,7 @@ def apply(env, key: str, value: float) -> None:
         b = env.sim.info.object("base").body
         m.body_mass[b] *= value
         m.body_inertia[b] *= value
+        mujoco.mj_setConst(m, mujoco.MjData(m))  # the inverse weights the constraints' softness scales with
     else:
         raise SystemExit(f"PHYS: unknown change '{key}' (noslip, iterations, friction, torsion, condim, timeconst, handkp, "
                          "armkp, mass)")
