@@ -17,7 +17,7 @@ model and actuator changes; the pre-insert then runs as trained, so the same wor
 medians over the worlds that reached the insert, from the insert's first step: the largest drop of the base against
 the left palm (heights) and of the palm itself; the largest move of the base in the palm's frame (the slip in the
 grasp, which a turning palm does not fake) and its lowest height part, and its largest turn there; the palm's
-largest turn.
+largest turn; and how many trials reached 0, 1, ... sub-goals in their first episode.
 
     PHYS=noslip=10 [FROM=insert] [MODE=none] [W=32] python docs/results/sync_grip_session38/grip_whatif.py <checkpoint.pt> [overrides]
 """
@@ -136,13 +136,19 @@ def main() -> None:
     hold_targets(env, mode)
     r = probe(env, ppo, residual_mask(env, mode))
     ok = ~np.isnan(r["low"])
+    reached = {}  # each world's first episode's sub-goals, as eval counts them
+    for f in env.stats.finished:
+        for w, k in zip(f["world"].tolist(), f["subgoals"].tolist()):
+            reached.setdefault(w, k)
+    counts = np.bincount([reached.get(w, 0) for w in range(env.n)], minlength=env.prior.num_segments + 1)
     med = {k: np.median(r[k][ok]) if ok.any() else np.nan
            for k in ("slip", "palm_drop", "grip_slip", "grip_drop", "palm_turn", "grip_turn")}
     print(f"PHYS={os.environ.get('PHYS', '') or '(as trained)'}{' FROM=insert' if insert_only else ''}"
           f"{'' if mode == 'none' else f' MODE={mode}'}: {summary(r)}; "
           f"in the insert (medians) the base dropped {1e3 * med['slip']:.1f} mm against the left palm, the palm "
           f"{1e3 * med['palm_drop']:.1f} mm; in the palm's frame the base moved {1e3 * med['grip_slip']:.1f} mm "
-          f"({1e3 * med['grip_drop']:.1f} mm down) and turned {med['grip_turn']:.1f} deg, the palm {med['palm_turn']:.1f} deg")
+          f"({1e3 * med['grip_drop']:.1f} mm down) and turned {med['grip_turn']:.1f} deg, the palm {med['palm_turn']:.1f} deg; "
+          f"trials by sub-goals reached (0..{len(counts) - 1}): {counts.tolist()}")
 
 
 if __name__ == "__main__":
