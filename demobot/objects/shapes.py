@@ -209,9 +209,16 @@ SHAPES = {"peg": peg, "handle": handle, "base_with_hole": base_with_hole}
 
 
 def make_object(name: str, shape: str, **params) -> ObjectAsset:
+    """The shape's asset; ``density`` (kg/m^3, any shape's parameter) sets its mass, 500 when not given."""
     if shape not in SHAPES:
         raise ConfigError(f"object '{name}': unknown shape '{shape}', available {sorted(SHAPES)}")
+    density = params.pop("density", None)
     try:
-        return SHAPES[shape](name, **params)
+        asset = SHAPES[shape](name, **params)
     except TypeError as e:
         raise ConfigError(f"object '{name}' ({shape}): {e}") from None
+    if density is not None:
+        if not isinstance(density, (int, float)) or isinstance(density, bool) or not density > 0:
+            raise ConfigError(f"object '{name}': params.density must be a positive number in kg/m^3, got {density!r}")
+        asset.density = float(density)
+    return asset

@@ -29,6 +29,8 @@ def test_peg_keypoints_are_three_points_on_its_axis():
     ({"shape": "base_with_hole", "peg_radius": 0.05}, "leaves no wall"),
     ({"shape": "blob"}, "unknown shape 'blob'"),
     ({"shape": "peg", "colour": 3}, "unexpected keyword"),
+    ({"shape": "peg", "density": 0}, "params.density must be a positive number"),
+    ({"shape": "peg", "density": "light"}, "params.density must be a positive number"),
 ])
 def test_bad_object_parameters_name_the_object(bad, msg):
     with pytest.raises(ConfigError, match=msg):
@@ -113,3 +115,18 @@ def test_base_post_stands_on_the_tab_end_and_is_counted_once_in_the_mass():
         make_object("base", "base_with_hole", tab=[0.03, 0.03, 0.015], post=[0.03, 0.03, 0.07])
     with pytest.raises(ConfigError, match=r"post must be its \[x, y, z\] size"):
         make_object("base", "base_with_hole", tab=[0.03, 0.1, 0.015], post=[0.03, 0.03])
+
+
+def test_density_param_sets_the_mass_the_builder_gives_the_body():
+    """A lighter sync base is a task parameter (docs/results/sync_grip_session38/: half its mass took the peg's end
+    10 mm deeper into the hole), not a scene file edited by hand; the builder's mass is the visual's at this density."""
+    sync_base = dict(size=(0.08, 0.08, 0.05), hole_depth=0.04, tab=[0.03, 0.10, 0.015], post=[0.03, 0.03, 0.07])
+    default, light = make_object("base", "base_with_hole", **sync_base), make_object("base", "base_with_hole",
+                                                                                    density=250, **sync_base)
+    masses = []
+    for asset in (default, light):
+        shape = asset.visual
+        shape.density = asset.density  # as scene/builder.py sets the body's inertia
+        masses.append(shape.mass)
+    assert default.density == 500.0 and light.density == 250.0
+    assert abs(masses[0] - 0.197) < 0.001 and abs(masses[1] - masses[0] / 2) < 1e-9
