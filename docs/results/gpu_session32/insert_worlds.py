@@ -25,7 +25,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "sync_lift_session15"))
 sys.path.insert(0, str(HERE))
 from insert import INSERT, PRE_INSERT, peg_in_hole  # noqa: E402
-from policy_io import first_episodes, load_ppo, set_delta_goal, sync_env  # noqa: E402
+from policy_io import first_episodes, first_subgoals, load_ppo, set_delta_goal, sync_env  # noqa: E402
 
 from demobot.envs.rewards import pair_context  # noqa: E402
 from demobot.rewards.terms import GoalRelative  # noqa: E402
@@ -79,11 +79,7 @@ def main() -> None:
                 deepest[w] = dep if np.isnan(deepest[w]) else max(deepest[w], dep)
             if s == INSERT and dep >= -2.0 and not lat >= closest[w]:  # (a nan closest: the first such step)
                 closest[w], tilt_there[w], t_there[w] = lat, tilt, float(seg_t[w])
-    reached = np.full(n, -1)  # each world's first episode's sub-goals (the env's own count, as eval reads it)
-    for f in env.stats.finished:
-        for w, k in zip(f["world"].tolist(), f["subgoals"].tolist()):
-            if reached[w] < 0:
-                reached[w] = k
+    reached = first_subgoals(env)
     print("  world | sub-goals | at the pre-insert's end: lateral (mm), height above the top (mm), "
           "tilt (deg) | the insert's closest lateral at the top face (mm) | goal_relative over the insert: full, lateral, "
           "lateral of the end | at that closest step: the tilt (deg) and the time into the insert (s); the deepest the "

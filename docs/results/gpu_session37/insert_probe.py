@@ -95,7 +95,8 @@ def probe(env, ppo, keep: torch.Tensor) -> dict:
     (``slip`` / ``palm_drop``, m, heights); ``grip_slip`` (m): the largest move of the base's centroid in the left
     palm's frame from there, in world axes at the insert's first step (so a turned palm is not counted as a slip),
     ``grip_drop`` (m) its lowest height component; ``palm_turn`` / ``grip_turn`` (deg): the palm's largest rotation
-    from its first insert step, and the base's in the palm's frame (a base that pivots in the hand); ``hit``: both objects within DELTA of the insert's goal at one step; ``goal_depth``: the goal's depth (mm)."""
+    from its first insert step, and the base's in the palm's frame (a base that pivots in the hand); ``hit``: both
+    objects within DELTA of the insert's goal at one step; ``goal_depth``: the goal's depth (mm)."""
     n = env.n
     g = {o: env.subgoals.prior.goals[o][INSERT].cpu().numpy() for o in ("base", "peg")}  # [K, 3]
     base_goal_z = g["base"].mean(0)[2]  # the base goal's centroid height

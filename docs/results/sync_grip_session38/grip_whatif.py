@@ -13,7 +13,8 @@ with the model changed per PHYS, a comma list of
     mass=<x>        the base's mass and inertia times x
 
 (``PHYS=`` empty: as trained), from the episode's start, or with FROM=insert only in the worlds in the insert (the
-model and actuator changes; the pre-insert then runs as trained, so the same worlds come to the insert in the same states), and MODE as ``insert_probe``'s (default none). Each line: insert_probe's summary, then
+model and actuator changes; the pre-insert then runs as trained, so the same worlds come to the insert in the same
+states), and MODE as ``insert_probe``'s (default none). Each line: insert_probe's summary, then
 medians over the worlds that reached the insert, from the insert's first step: the largest drop of the base against
 the left palm (heights) and of the palm itself; the largest move of the base in the palm's frame (the slip in the
 grasp, which a turning palm does not fake) and its lowest height part, and its largest turn there; the palm's
@@ -37,7 +38,7 @@ sys.path.insert(0, str(HERE.parent / "sync_drift_session31"))
 sys.path.insert(0, str(HERE.parent / "gpu_session32"))
 from insert import INSERT  # noqa: E402
 from insert_probe import DELTA, apply_prior_and_squeeze, hold_targets, probe, residual_mask, summary  # noqa: E402
-from policy_io import load_ppo, set_delta_goal, sync_env  # noqa: E402
+from policy_io import first_subgoals, load_ppo, set_delta_goal, sync_env  # noqa: E402
 
 from demobot.scene.info import is_collider  # noqa: E402
 from demobot.sim import mujoco_cpu  # noqa: E402
@@ -51,17 +52,13 @@ def apply(env, key: str, value: float) -> None:
         m.opt.noslip_iterations = int(value)
     elif key == "iterations":
         m.opt.iterations = int(value)
-    elif key == "friction":
+    elif key in ("friction", "torsion", "condim"):  # on the objects' colliders
         bodies = {o.body for o in env.sim.info.objects}
         ids = [g for g in range(m.ngeom) if m.geom_bodyid[g] in bodies and is_collider(m, g)]
-        m.geom_friction[ids, 0] = value
-    elif key in ("torsion", "condim"):  # the objects' colliders' torsional friction (m; 0.01 as trained) or condim (4)
-        bodies = {o.body for o in env.sim.info.objects}
-        ids = [g for g in range(m.ngeom) if m.geom_bodyid[g] in bodies and is_collider(m, g)]
-        if key == "torsion":
-            m.geom_friction[ids, 1] = value
-        else:
+        if key == "condim":
             m.geom_condim[ids] = int(value)
+        else:  # sliding (1 as trained) or torsional (0.01 m) friction
+            m.geom_friction[ids, 0 if key == "friction" else 1] = value
     elif key == "timeconst":
         m.geom_solref[:, 0] = value
     elif key == "handkp":
@@ -136,11 +133,8 @@ def main() -> None:
     hold_targets(env, mode)
     r = probe(env, ppo, residual_mask(env, mode))
     ok = ~np.isnan(r["low"])
-    reached = {}  # each world's first episode's sub-goals, as eval counts them
-    for f in env.stats.finished:
-        for w, k in zip(f["world"].tolist(), f["subgoals"].tolist()):
-            reached.setdefault(w, k)
-    counts = np.bincount([reached.get(w, 0) for w in range(env.n)], minlength=env.prior.num_segments + 1)
+    # (a world with no finished episode counts 0)
+    counts = np.bincount(np.maximum(first_subgoals(env), 0), minlength=env.prior.num_segments + 1)
     med = {k: np.median(r[k][ok]) if ok.any() else np.nan
            for k in ("slip", "palm_drop", "grip_slip", "grip_drop", "palm_turn", "grip_turn")}
     print(f"PHYS={os.environ.get('PHYS', '') or '(as trained)'}{' FROM=insert' if insert_only else ''}"

@@ -1,5 +1,6 @@
 """A checkpoint's PPO policy and curricula loaded into an env: the action function the scripts here step with;
 the zero-noise sync env those scripts step; and that action function with some residuals zeroed where asked."""
+import numpy as np
 import torch
 from hydra import compose, initialize_config_dir
 
@@ -93,3 +94,14 @@ def first_episodes(env, act, horizon: float = 4.0):
         if not running.any():
             return
         td = nxt.clone()
+
+
+def first_subgoals(env) -> np.ndarray:
+    """[N] the sub-goals each world's first finished episode reached (the env's own count, as eval reads it); -1
+    for a world none of whose episodes has finished."""
+    reached = np.full(env.n, -1)
+    for f in env.stats.finished:
+        for w, k in zip(f["world"].tolist(), f["subgoals"].tolist()):
+            if reached[w] < 0:
+                reached[w] = k
+    return reached
