@@ -11,3 +11,4 @@ goal_threshold:
   demote_at: null     # loosen by 1/factor (to start at most) when the pooled rate falls below this; null: only tighten (the report's)
   min_iterations: 1   # also pool at least this many iterations per decision (sync at 16,384 worlds: 11, docs/results/gpu_session32)
   settle: 0   # iterations not pooled after each change (>= a segment's timeout in iterations; sync's goal: 11); 0: the report's
+  segments: null  # segment labels (e.g. [reach_handle]): the threshold applies and is judged there alone, the rest keep env's (threshold_anneal.py)

@@ -11,3 +11,4 @@ reach_threshold:
   min_attempts: 20   # pool iterations until this many segments ended before deciding
   min_iterations: 1   # also pool at least this many iterations per decision (see goal_threshold.yaml)
   settle: 0   # iterations not pooled after each change (>= a segment's timeout in iterations; sync's goal: 11); 0: the report's
+  segments: null  # segment labels (e.g. [reach_handle]): the threshold applies and is judged there alone, the rest keep env's (threshold_anneal.py)

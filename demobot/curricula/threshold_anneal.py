@@ -51,6 +51,13 @@ all drops (rate 0.0), the next iteration's 21,019 were completions (0.998). On s
 the carried 1.13-cm goal threshold was demoted three times to 1.55 cm in 28 iterations and took 69 iterations
 to come back (docs/results/gpu_session32/).
 
+With ``segments`` set (segment labels, e.g. ``[reach_handle]``), the threshold applies in those segments alone
+and is judged on their own completions (``segment/<label>_success_rate`` and ``_attempts``); every other segment
+keeps the env's value (``env.delta_reach``, ...). Its ``thresholds()`` key is ``<threshold>@<label>``
+(``demobot/envs/subgoals.py: per_world_thresholds``). Async's two reaches share the reach's stage: its base's reach
+meets 1 cm and 15 deg, its handle's reach had never been met in 814 GPU iterations (the palm a median 62 mm off),
+and a curriculum on both loosened the base's reach too, whose lift then failed (docs/results/gpu_session39/).
+
 Evaluation uses ``finish()``: the threshold at ``end``, the precision the task asks for, whatever training got to.
 """
 from demobot.curricula.base import Curriculum
@@ -64,7 +71,8 @@ class ThresholdAnneal(Curriculum):
 
     def __init__(self, start: float | None = None, end: float | None = None, factor: float = 0.8,
                  promote_at: float = 0.8, metric: str | None = None, min_attempts: int = 20,
-                 demote_at: float | None = None, settle: int = 0, min_iterations: int = 1):
+                 demote_at: float | None = None, settle: int = 0, min_iterations: int = 1,
+                 segments: list[str] | None = None):
         start = self.default_start if start is None else start
         end = self.default_end if end is None else end
         metric = self.default_metric if metric is None else metric
@@ -84,6 +92,9 @@ class ThresholdAnneal(Curriculum):
             raise ValueError(f"{type(self).__name__}: need min_iterations >= 1, got {min_iterations}")
         self.min_iterations = int(min_iterations)
         self.attempts_key = metric.removesuffix("success_rate") + "attempts"  # reach_success_rate -> reach_attempts
+        if segments is not None and (isinstance(segments, str) or not segments):
+            raise ValueError(f"{type(self).__name__}: segments must be a non-empty list of segment labels, got {segments!r}")
+        self.segments = None if segments is None else [str(lb) for lb in segments]
         self.delta = float(start)
         self.pool_ok, self.pool_n = 0.0, 0.0  # segments completed / ended since the last decision
         self.pool_iters = 0  # iterations pooled since the last decision
@@ -92,7 +103,7 @@ class ThresholdAnneal(Curriculum):
         if self.wait > 0:  # settling after a change: these iterations' segments mostly began under the old level
             self.wait -= 1
             return
-        rate, n = float(stats.get(self.metric, 0.0)), stats.get(self.attempts_key)
+        rate, n = self._rate(stats)
         self.pool_iters += 1
         if n is None:  # stats without attempt counts: each iteration's rate weighs the same
             self.pool_ok, self.pool_n = self.pool_ok + rate, self.pool_n + 1.0
@@ -109,6 +120,14 @@ class ThresholdAnneal(Curriculum):
         if self.delta != before:
             self.wait = self.settle
 
+    def _rate(self, stats: dict) -> tuple[float, float | None]:
+        """(success rate, attempts or None) this iteration: the metric's, or pooled over ``segments``' own."""
+        if self.segments is None:
+            return float(stats.get(self.metric, 0.0)), stats.get(self.attempts_key)
+        n = [float(stats.get(f"segment/{lb}_attempts", 0.0)) for lb in self.segments]
+        ok = sum(float(stats.get(f"segment/{lb}_success_rate", 0.0)) * k for lb, k in zip(self.segments, n))
+        return (ok / sum(n) if sum(n) else 0.0), sum(n)
+
     def hold(self, iterations: int) -> None:
         self.wait = max(self.wait, int(iterations))
         self.pool_ok, self.pool_n, self.pool_iters = 0.0, 0.0, 0
@@ -117,6 +136,8 @@ class ThresholdAnneal(Curriculum):
         self.delta = float(self.end)
 
     def thresholds(self) -> dict:
+        if self.segments is not None:
+            return {f"{self.threshold}@{lb}": self.delta for lb in self.segments}
         return {self.threshold: self.delta}
 
     def state_dict(self) -> dict:

@@ -62,6 +62,12 @@ class EnvConfig:
     # randomized trials of its reach, 6 by the left hand leaving the base; with this false, 8, 2 by the left hand
     # (docs/results/async_cpu_session35/). True: every robot's residual throughout (the report's)
     finished_robot_residual: bool = True
+    # false: a robot whose part has not begun yet (it acts in no segment up to now: async's right arm during the
+    # base's part) gets no residual, so it stands on the prior until its first segment. Async's 814 knocks the
+    # handle over in 13 of 25 randomized trials of its reach, 9 first touched by the right hand, 7 of those 0.08-0.12 s
+    # into the reach: the residual had taken the hand next to the handle while it had nothing to do
+    # (docs/results/gpu_session39/). True: every robot's residual throughout (the report's)
+    waiting_robot_residual: bool = True
     sync_window_s: float = 0.5  # B_sync: both hands' goal events this close in time
     velocity_feedforward: bool = True  # qd_des = the demo's velocity (actuator model eq.); false: qd_des = 0
     cuda_graph: bool = False  # each step and masked reset replayed as one CUDA graph (CUDA only; step_graph.py)

@@ -25,7 +25,7 @@ from demobot.envs.prior import MotionPrior
 from demobot.envs.readout import SceneReader
 from demobot.envs.rewards import assembly_frame, pair_rewards
 from demobot.envs.step_graph import CapturedCall
-from demobot.envs.subgoals import GOAL, SubGoals
+from demobot.envs.subgoals import GOAL, SubGoals, per_world_thresholds
 from demobot.errors import ConfigError
 from demobot.tasks.spec import STAGE_TYPES
 
@@ -65,7 +65,7 @@ class ResidualEnv(EnvBase):
         self.hand_dims = [torch.as_tensor(r.actuator_ids[r.n_arm:], dtype=torch.long, device=dev) for r in info.robots]
         self.open_pose = torch.zeros(self.nu, device=dev).clamp(self.q_lo, self.q_hi)
         self.squeeze = self._squeeze_table(info) if cfg.hold_squeeze is not None else None  # [S, nu] or None
-        self.residual_keep = None if cfg.finished_robot_residual else self._finished_robots_zeroed(info)  # [S, nu]
+        self.residual_keep = self._idle_robots_zeroed(info)  # [S, nu] or None (every robot's residual throughout)
         self.switch_from = None if self.task.switch_segment is None else self.task.switch_segment - 1
         self.sync = "sync" in self.task.bonuses
         # per-world episode state
@@ -81,7 +81,8 @@ class ResidualEnv(EnvBase):
         self.top_start = torch.zeros(self.n, len(self.reader.objects), **z)  # each object's highest keypoint at reset
         self.switch_offset = torch.zeros(self.n, self.nu, **z)  # env.switch_blend_s: a_demo's offset at the last switch
         self.blend_into = self._blend_segments()  # [S] bool: the segments whose switch in blends (switch_blend_into)
-        self.stats = EpisodeStats(list(comps.rewards.terms), dev, self.n)
+        self._check_segment_thresholds()
+        self.stats = EpisodeStats(list(comps.rewards.terms), dev, self.n, labels=list(self.prior.labels))
         # s0: the robots stand at the prior's first frame, so a_demo starts where they are
         comps.reset.set_robot_start(self.reader.qpos_adr, self.prior.q[0])
         self._step_call = CapturedCall(self._step_tensors, dev, comps.generator, enabled=cfg.cuda_graph)
@@ -147,13 +148,31 @@ class ResidualEnv(EnvBase):
         offset = torch.where(advance.unsqueeze(1), torch.zeros((), device=self.device), self.switch_offset)
         self.switch_offset.copy_(torch.where(blend, before - start, offset))
 
-    def _finished_robots_zeroed(self, info) -> torch.Tensor:
-        """[S, nu]: 0 on the joints of each robot that acts in no segment from s on (its part is over), else 1."""
-        later = self.subgoals.acting.int().flip(0).cummax(0).values.flip(0)  # [S, R]: acts in segment s or after
+    def _idle_robots_zeroed(self, info) -> torch.Tensor | None:
+        """[S, nu]: 0 on the joints of each robot that is idle in segment s, else 1; None when no robot is ever
+        zeroed. Idle: its part is over (it acts in no segment from s on; env.finished_robot_residual=false) or has
+        not begun (it acts in no segment up to s; env.waiting_robot_residual=false)."""
+        if self.cfg.finished_robot_residual and self.cfg.waiting_robot_residual:
+            return None
+        acting = self.subgoals.acting.int()  # [S, R]
+        keep_r = torch.ones_like(acting)
+        if not self.cfg.finished_robot_residual:
+            keep_r &= acting.flip(0).cummax(0).values.flip(0)  # acts in segment s or after
+        if not self.cfg.waiting_robot_residual:
+            keep_r &= acting.cummax(0).values  # acts in segment s or before
         keep = torch.ones(self.prior.num_segments, self.nu, device=self.device)
         for r, robot in enumerate(info.robots):
-            keep[:, torch.as_tensor(robot.actuator_ids, device=self.device)] = later[:, r, None].float()
+            keep[:, torch.as_tensor(robot.actuator_ids, device=self.device)] = keep_r[:, r, None].float()
         return keep
+
+    def _check_segment_thresholds(self) -> None:
+        """A curriculum's ``segments`` must name the task's segments (its thresholds' ``<key>@<label>``)."""
+        labels = list(self.prior.labels)
+        for name, cur in self.c.curricula.items():
+            unknown = sorted({k.split("@", 1)[1] for k in cur.thresholds() if "@" in k} - set(labels))
+            if unknown:
+                raise ConfigError(f"curriculum.{name}.segments: {unknown} not among task "
+                                  f"'{self.task.task_name}''s segments {labels}")
 
     def _blend_segments(self) -> torch.Tensor:
         into = self.cfg.switch_blend_into
@@ -193,7 +212,7 @@ class ResidualEnv(EnvBase):
         """
         clip = self.cfg.residual_clip
         delta = residual if clip is None else residual.clamp(-clip, clip)
-        if self.residual_keep is not None:  # env.finished_robot_residual=false
+        if self.residual_keep is not None:  # env.finished_robot_residual or env.waiting_robot_residual false
             delta = delta * self.residual_keep[self.seg]
         a_demo = self.demo_action()
         wanted = a_demo + delta if self.squeeze is None else a_demo + delta + self.squeeze[self.seg]
@@ -338,7 +357,8 @@ class ResidualEnv(EnvBase):
         nan, overflow = self.sim.nan(), self.sim.overflow()
         fault = nan | overflow
         rd = self.reader.read()
-        seg, th = self.seg.clone(), self.thresholds()  # this step's segment; self.seg advances in place below
+        seg = self.seg.clone()  # this step's segment; self.seg advances in place below
+        th = per_world_thresholds(self.thresholds(), seg, self.prior.labels)  # a curriculum's segments: [N] tensors
         pq = self.subgoals.quantities(rd, seg)
         done_seg, hit = self._held(*self._after_phase(*self.subgoals.reached(pq, seg, th), seg), seg)
         self.seg_t.add_(self.dt)
@@ -387,7 +407,7 @@ class ResidualEnv(EnvBase):
         self.ep_return += reward
         self.ep_len += 1
         done = terminated | truncated
-        self.stats.step(reward, parts, fault, overflow, nan, stage=self.prior.seg_stage[seg],
+        self.stats.step(reward, parts, fault, overflow, nan, stage=self.prior.seg_stage[seg], seg=seg,
                         seg_ok=done_seg & ~fault, seg_fail=done & ~success & ~done_seg)
         self.stats.episodes(done, self.seg + success.long(), self.start_seg, success, self.ep_return,
                             self.ep_len, fell | dropped, timed_out)
@@ -441,7 +461,8 @@ class EpisodeStats:
     _OUTCOMES = (("subgoals", torch.long), ("start", torch.long), ("success", torch.bool), ("return", torch.float32),
                  ("length", torch.long), ("dropped", torch.bool), ("timeout", torch.bool))
 
-    def __init__(self, terms: list[str], device, num_worlds: int = 1, capacity: int = 64):
+    def __init__(self, terms: list[str], device, num_worlds: int = 1, capacity: int = 64,
+                 labels: list[str] | None = None):
         self.terms, self.device, self.capacity = terms, device, int(capacity)
         z = lambda: torch.zeros((), device=self.device)  # noqa: E731
         self.reward = z()
@@ -450,6 +471,10 @@ class EpisodeStats:
         # per table-2 stage: segments completed / ended there unfinished (the threshold curricula's metrics)
         self.stage_ok = torch.zeros(len(STAGE_TYPES), device=device)
         self.stage_fail = torch.zeros(len(STAGE_TYPES), device=device)
+        # the same per segment (a curriculum's ``segments``: async's handle reach apart from its base's)
+        self.labels = list(labels or [])
+        self.seg_ok = torch.zeros(len(self.labels), device=device)
+        self.seg_fail = torch.zeros(len(self.labels), device=device)
         K, N = self.capacity, int(num_worlds)
         self._ring_done = torch.zeros(K, N, dtype=torch.bool, device=device)
         self._ring = {k: torch.zeros(K, N, dtype=t, device=device) for k, t in self._OUTCOMES}
@@ -459,7 +484,7 @@ class EpisodeStats:
 
     def _sums(self) -> list[torch.Tensor]:
         return [self.reward, *self.term_sums.values(), self.faults, self.overflow, self.nan, self.stage_ok,
-                self.stage_fail]
+                self.stage_fail, self.seg_ok, self.seg_fail]
 
     def clear(self):
         """Zero the sums in place and drop what the ring holds unread."""
@@ -469,9 +494,12 @@ class EpisodeStats:
         self._start, self._n = (self._start + self._n) % self.capacity, 0
         self._finished: list[dict] = []
 
-    def step(self, reward, parts, fault, overflow, nan, stage, seg_ok, seg_fail):
+    def step(self, reward, parts, fault, overflow, nan, stage, seg_ok, seg_fail, seg=None):
         self.stage_ok.index_add_(0, stage, seg_ok.float())
         self.stage_fail.index_add_(0, stage, seg_fail.float())
+        if seg is not None and self.labels:
+            self.seg_ok.index_add_(0, seg, seg_ok.float())
+            self.seg_fail.index_add_(0, seg, seg_fail.float())
         self.reward += reward.sum()
         for k, v in parts.items():
             self.term_sums[k] += v.sum()
@@ -523,6 +551,10 @@ class EpisodeStats:
         for name, k, a in zip(STAGE_TYPES, ok, attempts):  # reach_success_rate, ..., goal_success_rate
             out[f"{name}_success_rate"] = k / a if a else 0.0  # drive reach_threshold and goal_threshold
             out[f"{name}_attempts"] = a
+        ok, attempts = self.seg_ok.tolist(), (self.seg_ok + self.seg_fail).tolist()
+        for label, k, a in zip(self.labels, ok, attempts):  # a curriculum with ``segments`` reads its own
+            out[f"segment/{label}_success_rate"] = k / a if a else 0.0
+            out[f"segment/{label}_attempts"] = a
         nan = float("nan")
         out.update({"episodes": 0, "subgoals_reached": nan, "subgoals_reached_all": nan, "success_rate": nan,
                     "episode_return": nan, "episode_length": nan, "dropped_rate": nan, "timeout_rate": nan})

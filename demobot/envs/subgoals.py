@@ -130,11 +130,12 @@ class SubGoals:
     def reached(self, pq: PairQuantities, seg: torch.Tensor, thresholds: dict) -> tuple[torch.Tensor, torch.Tensor]:
         """([N] bool segment completed, [N, P] bool each pair's condition) for worlds in segments ``seg``."""
         stage = self.prior.seg_stage[seg].unsqueeze(1)
-        reach = pq.d_h2o < thresholds["delta_reach"]
-        if thresholds.get("delta_reach_rot") is not None:  # absent: the palm's position alone
-            reach = reach & (pq.rot_h2o < thresholds["delta_reach_rot"])
-        lift = pq.height > thresholds["delta_lift"]
-        goal = pq.d_goal < thresholds["delta_goal"]
+        th = {k: v.unsqueeze(1) if torch.is_tensor(v) else v for k, v in thresholds.items()}  # [N] -> [N, 1]
+        reach = pq.d_h2o < th["delta_reach"]
+        if th.get("delta_reach_rot") is not None:  # absent: the palm's position alone
+            reach = reach & (pq.rot_h2o < th["delta_reach_rot"])
+        lift = pq.height > th["delta_lift"]
+        goal = pq.d_goal < th["delta_goal"]
         cond = torch.where(stage == REACH, reach, torch.where(stage == LIFT, lift, goal)) & self.active[seg]
         return self.completed(cond, seg), cond
 
@@ -151,6 +152,22 @@ class SubGoals:
         in_air = self.in_air(drop_height, lift_margin)[seg]
         is_goal = (self.prior.seg_stage[seg] == GOAL).unsqueeze(1)
         return (is_goal & in_air & self.active[seg] & (pq.height < drop_height)).any(1)
+
+
+def per_world_thresholds(thresholds: dict, seg: torch.Tensor, labels: list[str]) -> dict:
+    """The thresholds each world's segment asks for: a ``<key>@<label>`` entry (a curriculum with ``segments``)
+    replaces ``<key>`` as a [N] tensor where ``seg`` is that segment; the other keys stay numbers. A segment
+    entry whose key is off (env.delta_reach_rot=null) is dropped with it."""
+    out = {k: v for k, v in thresholds.items() if "@" not in k}
+    for k, v in thresholds.items():
+        if "@" not in k:
+            continue
+        key, label = k.split("@", 1)
+        if out.get(key) is None:
+            continue
+        base = out[key] if torch.is_tensor(out[key]) else torch.full(seg.shape, float(out[key]), device=seg.device)
+        out[key] = torch.where(seg == labels.index(label), float(v), base)
+    return out
 
 
 def _pose_demo_keyframe(scene, d, prior: MotionPrior, frame: int) -> None:

@@ -105,7 +105,8 @@ def run_eval(cfg, run_dir: Path) -> dict:
 
 
 def _threshold(key: str, value: float) -> str:
-    return f"{key} {value:.2g} rad" if key.endswith("_rot") else f"{key} {value * 100:.2g} cm"
+    rot = key.split("@", 1)[0].endswith("_rot")  # delta_reach_rot@reach_handle: a curriculum's segments
+    return f"{key} {value:.2g} rad" if rot else f"{key} {value * 100:.2g} cm"
 
 
 def _markdown(s: dict) -> str:

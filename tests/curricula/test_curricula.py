@@ -145,3 +145,24 @@ def test_threshold_anneal_pools_min_iterations_across_cohorts_before_deciding():
     assert c.thresholds()["delta_goal"] == pytest.approx(0.0092 * 0.9)
     with pytest.raises(ValueError, match="min_iterations"):
         GoalThreshold(min_iterations=0)
+
+
+def test_threshold_anneal_with_segments_keys_its_threshold_by_segment_and_reads_only_their_rate():
+    """``segments=[reach_handle]``: the threshold is ``delta_reach@reach_handle`` and is judged on that segment's
+    own completions, pooled by attempts (async's base reach at 100 % does not promote the handle's)."""
+    c = ReachThreshold(segments=["reach_handle"], min_attempts=20)
+    assert c.thresholds() == {"delta_reach@reach_handle": pytest.approx(0.05)}
+    c.update({"reach_success_rate": 1.0, "reach_attempts": 500,
+              "segment/reach_handle_success_rate": 0.5, "segment/reach_handle_attempts": 40})
+    assert c.thresholds()["delta_reach@reach_handle"] == pytest.approx(0.05)
+    c.update({"segment/reach_handle_success_rate": 0.9, "segment/reach_handle_attempts": 30})
+    assert c.thresholds()["delta_reach@reach_handle"] == pytest.approx(0.04)
+    two = ReachThreshold(segments=["a", "b"], min_attempts=20)  # pooled: (0.5 * 10 + 1.0 * 30) / 40 = 0.875
+    two.update({"segment/a_success_rate": 0.5, "segment/a_attempts": 10,
+                "segment/b_success_rate": 1.0, "segment/b_attempts": 30})
+    assert two.thresholds() == {"delta_reach@a": pytest.approx(0.04), "delta_reach@b": pytest.approx(0.04)}
+    c.finish()
+    assert c.thresholds()["delta_reach@reach_handle"] == pytest.approx(0.01)
+    for bad in ("reach_handle", []):
+        with pytest.raises(ValueError, match="segments"):
+            ReachThreshold(segments=bad)

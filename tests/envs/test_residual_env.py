@@ -6,6 +6,7 @@ import torch
 from torchrl.envs.utils import check_env_specs
 
 from demobot.envs.build import make_env
+from demobot.envs.subgoals import per_world_thresholds
 from demobot.pipeline.artifact import ArtifactError
 from tests.conftest import compose_config
 
@@ -505,6 +506,57 @@ def test_finished_robot_residual_false_puts_asyncs_left_arm_on_the_prior_after_t
     assert torch.allclose(delta[1, left], torch.zeros(len(left)), atol=1e-6)  # seg 5: the left robot on the prior
     assert free[1, arms[1]].sum() >= 5 and torch.allclose(delta[1, arms[1]][free[1, arms[1]]], torch.tensor(0.1), atol=1e-5)
     assert e.residual_keep[:5, left].eq(1).all() and e.residual_keep[5:, left].eq(0).all() and e.residual_keep[:, right].eq(1).all()
+
+
+def test_waiting_robot_residual_false_puts_asyncs_right_arm_on_the_prior_until_the_handles_reach(async_processed):
+    """env.waiting_robot_residual=false on async: the right robot acts from reach_handle (5) on and in no segment
+    before, so in the base's segments 0-4 its joints' targets are the prior's whatever the residual; the left
+    robot keeps its residual throughout. With env.finished_robot_residual=false too, each robot gets it only in
+    its own part."""
+    base = ("+task=async", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0")
+    e = make_env(compose_config(*base, "env.waiting_robot_residual=false"), 2, async_processed)
+    left, right = (torch.as_tensor(r.actuator_ids) for r in e.sim.info.robots)
+    arms = [torch.as_tensor(r.actuator_ids[:r.n_arm]) for r in e.sim.info.robots]
+    assert e.residual_keep[:5, right].eq(0).all() and e.residual_keep[5:, right].eq(1).all()
+    assert e.residual_keep[:, left].eq(1).all()
+    e.reset()
+    e.seg.copy_(torch.tensor([2, 6]))  # world 0 in carry_base, world 1 in lift_handle
+    e.seg_t.zero_()
+    target, _ = e.targets_and_velocity(torch.full((2, e.nu), 0.1))
+    delta = target - e.demo_action().clamp(e.q_lo, e.q_hi)
+    free = e.demo_action() + 0.1 < e.q_hi
+    assert torch.allclose(delta[0, arms[1]], torch.zeros(len(arms[1])), atol=1e-6)  # seg 2: the right arm on the prior
+    assert free[0, arms[0]].sum() >= 5 and torch.allclose(delta[0, arms[0]][free[0, arms[0]]], torch.tensor(0.1), atol=1e-5)
+    assert free[1, arms[1]].sum() >= 5 and torch.allclose(delta[1, arms[1]][free[1, arms[1]]], torch.tensor(0.1), atol=1e-5)
+    both = make_env(compose_config(*base, "env.waiting_robot_residual=false", "env.finished_robot_residual=false"), 1,
+                    async_processed)
+    assert both.residual_keep[:5, left].eq(1).all() and both.residual_keep[5:, left].eq(0).all()
+    assert both.residual_keep[:5, right].eq(0).all() and both.residual_keep[5:, right].eq(1).all()
+
+
+def test_a_reach_curriculum_on_asyncs_handle_reach_alone_leaves_the_base_reach_at_1cm(async_processed):
+    """``curriculum.reach_threshold.segments=[reach_handle]`` on async: a palm 3 cm off its target (turned 0)
+    meets the handle's reach at the curriculum's 5 cm and not the base's, which keeps env.delta_reach's 1 cm;
+    the stats report each segment's own attempts; a label the task lacks is refused by name."""
+    from demobot.envs.subgoals import PairQuantities
+    from demobot.errors import ConfigError
+    base = ("+task=async", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0", "+curriculum=reach_threshold")
+    e = make_env(compose_config(*base, "curriculum.reach_threshold.segments=[reach_handle]"), 2, async_processed)
+    assert e.thresholds()["delta_reach"] == pytest.approx(0.01)
+    assert e.thresholds()["delta_reach@reach_handle"] == pytest.approx(0.05)
+    seg = torch.tensor([0, 5])  # reach_base, reach_handle
+    th = per_world_thresholds(e.thresholds(), seg, e.prior.labels)
+    P = len(e.subgoals.pairs)
+    pq = PairQuantities(torch.full((2, P), 0.03), torch.zeros(2, P), torch.zeros(2, P, 3), torch.zeros(2, P),
+                        torch.full((2, P), 1.0))
+    done, _ = e.subgoals.reached(pq, seg, th)
+    assert done.tolist() == [False, True]
+    e.reset()
+    e.step(e.reset().set("action", torch.zeros(2, e.nu)))
+    stats = e.stats.pop()
+    assert "segment/reach_handle_attempts" in stats and "segment/reach_base_success_rate" in stats
+    with pytest.raises(ConfigError, match=r"curriculum.reach_threshold.segments: \['reach_door'\]"):
+        make_env(compose_config(*base, "curriculum.reach_threshold.segments=[reach_door]"), 1, async_processed)
 
 
 def test_hold_squeeze_must_be_positive(sync_processed):

@@ -23,3 +23,10 @@ def test_eval_md_counts_where_the_episodes_stopped_and_how():
 def test_eval_md_without_segment_labels_names_the_segment_by_index():
     """An eval.json written before the labels were stored still renders."""
     assert "| 5 | segment 5 | 3 | 1 | 2 |" in _markdown(_summary())
+
+
+def test_eval_md_gives_a_segments_threshold_in_its_own_unit():
+    """A curriculum with ``segments`` keys its threshold ``<key>@<label>``: a turn stays in rad, a distance in cm."""
+    md = _markdown(_summary(thresholds={"delta_reach": 0.01, "delta_reach@reach_handle": 0.05,
+                                        "delta_reach_rot@reach_handle": 0.8}))
+    assert "delta_reach 1 cm, delta_reach@reach_handle 5 cm, delta_reach_rot@reach_handle 0.8 rad" in md
