@@ -64,7 +64,7 @@ class EnvConfig:
     finished_robot_residual: bool = True
     # false: a robot whose part has not begun yet (it acts in no segment up to now: async's right arm during the
     # base's part) gets no residual, so it stands on the prior until its first segment. Async's 814 knocks the
-    # handle over in 13 of 25 randomized trials of its reach, 9 first touched by the right hand, 7 of those 0.08-0.12 s
+    # handle over in 13 of 25 randomized trials of its reach, 9 first touched by the right hand, 6 of those 0.10-0.12 s
     # into the reach: the residual had taken the hand next to the handle while it had nothing to do
     # (docs/results/gpu_session39/). True: every robot's residual throughout (the report's)
     waiting_robot_residual: bool = True
