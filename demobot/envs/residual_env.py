@@ -82,7 +82,8 @@ class ResidualEnv(EnvBase):
         self.switch_offset = torch.zeros(self.n, self.nu, **z)  # env.switch_blend_s: a_demo's offset at the last switch
         self.blend_into = self._blend_segments()  # [S] bool: the segments whose switch in blends (switch_blend_into)
         self._check_segment_thresholds()
-        self.stats = EpisodeStats(list(comps.rewards.terms), dev, self.n, labels=list(self.prior.labels))
+        self.stats = EpisodeStats(list(comps.rewards.terms), dev, self.n, labels=list(self.prior.labels),
+                                  seg_stage=self.prior.seg_stage)
         # s0: the robots stand at the prior's first frame, so a_demo starts where they are
         comps.reset.set_robot_start(self.reader.qpos_adr, self.prior.q[0])
         self._step_call = CapturedCall(self._step_tensors, dev, comps.generator, enabled=cfg.cuda_graph)
@@ -407,7 +408,7 @@ class ResidualEnv(EnvBase):
         self.ep_return += reward
         self.ep_len += 1
         done = terminated | truncated
-        self.stats.step(reward, parts, fault, overflow, nan, stage=self.prior.seg_stage[seg], seg=seg,
+        self.stats.step(reward, parts, fault, overflow, nan, seg=seg,
                         seg_ok=done_seg & ~fault, seg_fail=done & ~success & ~done_seg)
         self.stats.episodes(done, self.seg + success.long(), self.start_seg, success, self.ep_return,
                             self.ep_len, fell | dropped, timed_out)
@@ -461,18 +462,17 @@ class EpisodeStats:
     _OUTCOMES = (("subgoals", torch.long), ("start", torch.long), ("success", torch.bool), ("return", torch.float32),
                  ("length", torch.long), ("dropped", torch.bool), ("timeout", torch.bool))
 
-    def __init__(self, terms: list[str], device, num_worlds: int = 1, capacity: int = 64,
-                 labels: list[str] | None = None):
+    def __init__(self, terms: list[str], device, num_worlds: int, labels: list[str], seg_stage: torch.Tensor,
+                 capacity: int = 64):
         self.terms, self.device, self.capacity = terms, device, int(capacity)
         z = lambda: torch.zeros((), device=self.device)  # noqa: E731
         self.reward = z()
         self.term_sums = {k: z() for k in self.terms}
         self.faults, self.overflow, self.nan = z(), z(), z()
-        # per table-2 stage: segments completed / ended there unfinished (the threshold curricula's metrics)
-        self.stage_ok = torch.zeros(len(STAGE_TYPES), device=device)
-        self.stage_fail = torch.zeros(len(STAGE_TYPES), device=device)
-        # the same per segment (a curriculum's ``segments``: async's handle reach apart from its base's)
-        self.labels = list(labels or [])
+        # per segment: segments completed / ended there unfinished (the threshold curricula's metrics); each
+        # table-2 stage's counts are their sums over its segments (seg_stage [S]), so a curriculum with
+        # ``segments`` (async's handle reach apart from its base's) and one on the whole stage read the same counts
+        self.labels, self.seg_stage = list(labels), seg_stage
         self.seg_ok = torch.zeros(len(self.labels), device=device)
         self.seg_fail = torch.zeros(len(self.labels), device=device)
         K, N = self.capacity, int(num_worlds)
@@ -483,8 +483,8 @@ class EpisodeStats:
         self.clear()
 
     def _sums(self) -> list[torch.Tensor]:
-        return [self.reward, *self.term_sums.values(), self.faults, self.overflow, self.nan, self.stage_ok,
-                self.stage_fail, self.seg_ok, self.seg_fail]
+        return [self.reward, *self.term_sums.values(), self.faults, self.overflow, self.nan, self.seg_ok,
+                self.seg_fail]
 
     def clear(self):
         """Zero the sums in place and drop what the ring holds unread."""
@@ -494,12 +494,9 @@ class EpisodeStats:
         self._start, self._n = (self._start + self._n) % self.capacity, 0
         self._finished: list[dict] = []
 
-    def step(self, reward, parts, fault, overflow, nan, stage, seg_ok, seg_fail, seg=None):
-        self.stage_ok.index_add_(0, stage, seg_ok.float())
-        self.stage_fail.index_add_(0, stage, seg_fail.float())
-        if seg is not None and self.labels:
-            self.seg_ok.index_add_(0, seg, seg_ok.float())
-            self.seg_fail.index_add_(0, seg, seg_fail.float())
+    def step(self, reward, parts, fault, overflow, nan, seg, seg_ok, seg_fail):
+        self.seg_ok.index_add_(0, seg, seg_ok.float())
+        self.seg_fail.index_add_(0, seg, seg_fail.float())
         self.reward += reward.sum()
         for k, v in parts.items():
             self.term_sums[k] += v.sum()
@@ -540,6 +537,10 @@ class EpisodeStats:
         self._read()
         return self._finished
 
+    def _by_stage(self, per_segment: torch.Tensor) -> torch.Tensor:
+        """[len(STAGE_TYPES)]: per-segment counts summed over each stage's segments."""
+        return torch.zeros(len(STAGE_TYPES), device=per_segment.device).index_add_(0, self.seg_stage, per_segment)
+
     def pop(self) -> dict:
         """Means since the last pop; episode metrics over the episodes that ended in that time."""
         n = max(self.steps, 1)
@@ -547,7 +548,7 @@ class EpisodeStats:
                **{f"reward/{k}": float(v) / n for k, v in self.term_sums.items()},
                "faults/worlds_reset": float(self.faults), "faults/overflow": float(self.overflow),
                "faults/nan": float(self.nan)}
-        ok, attempts = self.stage_ok.tolist(), (self.stage_ok + self.stage_fail).tolist()
+        ok, attempts = self._by_stage(self.seg_ok).tolist(), self._by_stage(self.seg_ok + self.seg_fail).tolist()
         for name, k, a in zip(STAGE_TYPES, ok, attempts):  # reach_success_rate, ..., goal_success_rate
             out[f"{name}_success_rate"] = k / a if a else 0.0  # drive reach_threshold and goal_threshold
             out[f"{name}_attempts"] = a

@@ -18,7 +18,7 @@ def _state(e) -> dict:
         if buf is not None:
             out[f"reset/buffer{s}/qpos"] = buf.qpos
     st = e.stats
-    out.update({"stats/reward": st.reward, "stats/stage_ok": st.stage_ok, "stats/ring_done": st._ring_done,
+    out.update({"stats/reward": st.reward, "stats/seg_ok": st.seg_ok, "stats/ring_done": st._ring_done,
                 "stats/slot": st._slot, **{f"stats/ring/{k}": v for k, v in st._ring.items()},
                 **{f"stats/term/{k}": v for k, v in st.term_sums.items()}})
     return out
@@ -48,7 +48,7 @@ def test_the_step_updates_its_state_in_place(sync_processed):
 
 def test_the_outcome_ring_returns_every_ended_episode_in_order(sync_processed):
     e = env_for(sync_processed, "env.segment_timeout=0.05", "env.timeout_pad_s=0.0", n=3)
-    e.stats = type(e.stats)(e.stats.terms, e.device, 3, capacity=4)  # a ring shorter than the run: read when full
+    e.stats = type(e.stats)(e.stats.terms, e.device, 3, e.stats.labels, e.stats.seg_stage, capacity=4)  # a ring shorter than the run: read when full
     td = e.reset()
     td["action"] = torch.zeros(3, e.nu)
     ended = []
