@@ -43,6 +43,7 @@ env:                  # the residual-RL environment (demobot/envs/config.py)
   fall_height: 0.10   # m below the table top: the object left the table
   topple_drop: 0.03   # m: an object's highest keypoint this far below its start before a goal segment = knocked over (failure); null = off
   grasp_region: null  # m: r_grasp to the surface within this of the demo's fingertips at the grasp; null = all (table 2)
+  assembly_goal: world  # the peg's sub-goal from task.assembly.from on: world (the demo's keypoints) | hole (relative to the hole, carried to it)
   switch_blend_s: null  # s: after a sub-goal a_demo fades from where it stood into the new segment's demo; null = restarts at once (the report's)
   switch_blend_into: null  # segment labels whose switch in blends (e.g. [insert]); null = every switch
   hold_squeeze: null  # rad on each hand's flexion targets in the goal segments where it carries its object (the grip); null = the prior's (the report's)

@@ -42,6 +42,13 @@ class EnvConfig:
     # m: r_grasp measures to the object's surface within this of the demo's fingertips at the grasp (the part
     # the person held); None: the whole surface (table 2)
     grasp_region: float | None = None
+    # where an assembly's peg (task.assembly) is judged from its `from` segment on: "world", at the demo's
+    # keypoints as they are (the report's sub-goal); "hole", at the demo's keypoints relative to the hole object
+    # carried to where that object is now. The demo's peg is coaxial with the demo's *estimated* hole
+    # (pose_refiner=peg_hole), so with the hole elsewhere (single_one_step's fixed base: 2.8 mm off in the
+    # estimate) the world goal is 1.7-2.4 mm off the real hole's axis, as much as delta_goal's final 2 mm
+    # (docs/results/gpu_session40/); the goal's keypoints observed and rewarded are the same ones
+    assembly_goal: str = "world"
     # s over which a_demo blends, after a sub-goal is met, from where the prior stood at that moment into the new
     # segment's demo (the offset fades linearly); None: it restarts at the segment's first frame at once (the
     # report's), a jump that throws a hand a reach met early left behind (learning_log session 24)
@@ -103,6 +110,8 @@ class EnvConfig:
                               f"{cfg.switch_blend_into!r} with switch_blend_s={cfg.switch_blend_s}")
         if cfg.hold_squeeze is not None and cfg.hold_squeeze <= 0:
             raise ConfigError(f"env.hold_squeeze must be positive or null, got {cfg.hold_squeeze}")
+        if cfg.assembly_goal not in ("world", "hole"):
+            raise ConfigError(f"env.assembly_goal must be 'world' or 'hole', got {cfg.assembly_goal!r}")
         if cfg.grasp_region is not None and cfg.grasp_region <= 0:
             raise ConfigError(f"env.grasp_region must be positive or null, got {cfg.grasp_region}")
         if cfg.residual_clip is not None and cfg.residual_clip <= 0:

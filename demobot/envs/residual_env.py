@@ -45,7 +45,7 @@ class ResidualEnv(EnvBase):
         prior = prior.to(dev)
         home = torch.as_tensor(info.home_qpos, dtype=torch.float32, device=dev)[self.reader.qpos_adr]
         self.prior = prior if cfg.motion_prior else prior.without_demo(home)
-        self.subgoals = SubGoals(self.task, comps.scene, self.prior, dev, cfg.grasp_region)
+        self.subgoals = SubGoals(self.task, comps.scene, self.prior, dev, cfg.grasp_region, cfg.assembly_goal)
         # the hole object's frame keypoints for the peg's rewards (goal_relative); None without an assembly
         self.assembly_frame = assembly_frame(self.task, info, dev)
         self.dt = cfg.decimation * float(sim.model.opt.timestep)
@@ -243,7 +243,7 @@ class ResidualEnv(EnvBase):
         parts += [(rd.kp[o] - top).flatten(1) for o in self.reader.objects]
         parts += [rd.vel[o] for o in self.reader.objects]
         parts += [onehot, phase.unsqueeze(1), self.demo_action(), self.demo_action(self.dt)]
-        parts += [(self.prior.goals[o][self.seg] - top).flatten(1) for o in self.reader.objects]
+        parts += [(self.subgoals.goal_keypoints(rd, self.seg, o) - top).flatten(1) for o in self.reader.objects]
         # where each hand is and where its reach target is: r_reach's and the reach sub-goal's quantity,
         # which an MLP would otherwise have to compose from q (the arm's kinematics) and the keypoints
         palm = self.subgoals.palms(rd)

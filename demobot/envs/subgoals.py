@@ -33,6 +33,7 @@ import torch
 from demobot.envs.prior import MotionPrior
 from demobot.envs.readout import Readout
 from demobot.tasks.spec import STAGE_TYPES, TaskSpec
+from demobot.utils.frames import from_frame, in_frame
 from demobot.utils.rotations import quat_apply, quat_mul
 
 REACH, LIFT, GOAL = (STAGE_TYPES.index(s) for s in ("reach", "grasp_and_lift", "goal"))
@@ -45,10 +46,12 @@ class PairQuantities:
     reach_target: torch.Tensor  # [N, P, 3] world
     height: torch.Tensor  # [N, P] object's lowest keypoint above the table top
     d_goal: torch.Tensor  # [N, P] to the current segment's sub-goal
+    goals: dict  # object -> [N, K, 3] world: the current segment's sub-goal keypoints (SubGoals.goal_keypoints)
 
 
 class SubGoals:
-    def __init__(self, task: TaskSpec, scene, prior: MotionPrior, device, grasp_region: float | None = None):
+    def __init__(self, task: TaskSpec, scene, prior: MotionPrior, device, grasp_region: float | None = None,
+                 assembly_goal: str = "world"):
         info = scene.info
         robots = [r.name for r in info.robots]
         self.pairs = [(robots.index(task.hands[o.name]), o.name) for o in info.objects if task.hands.get(o.name)]
@@ -84,6 +87,18 @@ class SubGoals:
                              demo_grasp_points(scene, prior, self.pairs, untouched, stage, active, grasp_region)]
         goal_h = torch.stack([prior.goals[o][..., 2].min(-1).values for _, o in self.pairs], 1)  # [S, P]
         self.goal_height = (goal_h - self.table_top).to(device)
+        self.hole_goal = _hole_goal(task, info, prior, device) if assembly_goal == "hole" else None
+
+    def goal_keypoints(self, r: Readout, seg: torch.Tensor, obj: str) -> torch.Tensor:
+        """[N, K, 3] world: ``obj``'s sub-goal keypoints in segments ``seg``, the demo's at the keyframe; with
+        env.assembly_goal=hole the peg's from the assembly's first segment on are the demo's relative to the
+        hole object, carried to where the hole object is now."""
+        goal = self.prior.goals[obj][seg]
+        if self.hole_goal is None or obj != self.hole_goal[0]:
+            return goal
+        _, hole, ids, on = self.hole_goal
+        carried = from_frame(in_frame(goal, self.prior.goals[hole][seg][:, ids]), r.kp[hole][:, ids])
+        return torch.where(on[seg].view(-1, 1, 1), carried, goal)
 
     def reach_targets(self, r: Readout, seg: torch.Tensor) -> torch.Tensor:
         """[N, P, 3] world: each pair's reach target in segments ``seg`` (its offset carried with the object)."""
@@ -119,13 +134,13 @@ class SubGoals:
     def quantities(self, r: Readout, seg: torch.Tensor) -> PairQuantities:
         target = self.reach_targets(r, seg)
         d_h2o = torch.linalg.norm(self.palms(r) - target, dim=-1)
-        height, d_goal = [], []
+        height, d_goal, goals = [], [], {}
         for _, obj in self.pairs:
             height.append(r.kp[obj][..., 2].min(-1).values - self.table_top)
-            goal = self.prior.goals[obj][seg]  # [N, K, 3]
-            d_goal.append(torch.linalg.norm(r.kp[obj] - goal, dim=-1).mean(-1))
+            goals[obj] = self.goal_keypoints(r, seg, obj)  # [N, K, 3]
+            d_goal.append(torch.linalg.norm(r.kp[obj] - goals[obj], dim=-1).mean(-1))
         return PairQuantities(d_h2o, self.reach_rotation_errors(r, seg), target, torch.stack(height, 1),
-                              torch.stack(d_goal, 1))
+                              torch.stack(d_goal, 1), goals)
 
     def reached(self, pq: PairQuantities, seg: torch.Tensor, thresholds: dict) -> tuple[torch.Tensor, torch.Tensor]:
         """([N] bool segment completed, [N, P] bool each pair's condition) for worlds in segments ``seg``."""
@@ -245,3 +260,19 @@ def demo_grasp_points(scene, prior: MotionPrior, pairs, untouched: torch.Tensor,
         if near.any():
             out[p] = np.flatnonzero(near)
     return out
+
+
+def _hole_goal(task: TaskSpec, info, prior: MotionPrior, device):
+    """(peg, hole, ids, on [S] bool) for env.assembly_goal=hole: the hole object's three frame keypoints
+    (assembly_frame's) and the segments, from task.assembly.from on, whose peg goal is carried with it."""
+    from demobot.envs.rewards import assembly_frame
+    from demobot.errors import ConfigError
+
+    asm = assembly_frame(task, info, device)
+    start = (getattr(task, "assembly", None) or {}).get("from")
+    labels = [s.label for s in task.segments]
+    if asm is None or start not in labels:
+        raise ConfigError(f"env.assembly_goal=hole: task '{task.task_name}' needs task.assembly with peg, hole and "
+                          f"from (one of {labels}), got {getattr(task, 'assembly', None)}")
+    on = torch.arange(prior.num_segments, device=device) >= labels.index(start)
+    return (*asm, on)

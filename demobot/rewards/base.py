@@ -8,6 +8,7 @@ import torch
 
 from demobot.errors import ConfigError
 from demobot.tasks.spec import STAGE_TYPES
+from demobot.utils.frames import in_frame
 
 
 @dataclass
@@ -55,8 +56,8 @@ class RewardContext:
         leads into the hole. None where the pair has no partner."""
         if self.partner_frame is None:
             return None
-        here = _in_frame(self.object_keypoints, self.partner_frame)
-        goal = _in_frame(self.goal_keypoints, self.partner_goal_frame)
+        here = in_frame(self.object_keypoints, self.partner_frame)
+        goal = in_frame(self.goal_keypoints, self.partner_goal_frame)
         off = here - goal
         if lateral:
             axis = torch.nn.functional.normalize(goal[:, -1] - goal[:, 0], dim=-1).unsqueeze(1)  # [N,1,3]
@@ -64,16 +65,6 @@ class RewardContext:
         if keypoints is not None:
             off = off[:, list(keypoints)]
         return torch.linalg.norm(off, dim=-1).mean(dim=-1)
-
-
-def _in_frame(points: torch.Tensor, frame: torch.Tensor) -> torch.Tensor:
-    """[N,K,3] world points in the orthonormal frame that three points [N,3,3] span (origin the first, x
-    towards the second, z normal to the three; Gram-Schmidt, no SVD, so it runs in a captured CUDA graph)."""
-    o, a, b = frame[:, 0], frame[:, 1], frame[:, 2]
-    x = torch.nn.functional.normalize(a - o, dim=-1)
-    z = torch.nn.functional.normalize(torch.linalg.cross(x, b - o), dim=-1)
-    rot = torch.stack([x, torch.linalg.cross(z, x), z], dim=-1)  # [N,3,3], columns the frame's axes
-    return (points - o.unsqueeze(1)) @ rot
 
 
 class RewardTerm:

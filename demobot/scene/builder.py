@@ -172,6 +172,7 @@ def build_scene(cfg: SceneConfig) -> Scene:
         for k, kp in enumerate(asset.keypoints):
             body.add_site(name=f"{o.name}/kp{k}", pos=kp.tolist(), size=[0.004, 0, 0], group=4)
 
+    _set_contacts(spec, cfg.physics)
     try:
         model = spec.compile()
     except ValueError as e:
@@ -195,6 +196,31 @@ def _set_physics(spec: mujoco.MjSpec, cfg: SceneConfig) -> None:
         raise ConfigError(f"physics.timestep must be positive, got {p.timestep}")
     opt.timestep, opt.iterations, opt.ls_iterations, opt.impratio = p.timestep, p.iterations, p.ls_iterations, p.impratio
     opt.cone, opt.integrator = cones[p.cone], integrators[p.integrator]
+
+
+def _set_contacts(spec: mujoco.MjSpec, p) -> None:
+    """physics.contact_solref / contact_solimp on every geom that collides (robots, objects, table, floor), so
+    that MuJoCo's mix of a contact's two geoms' parameters is the configured one whatever touches what."""
+    ref, imp = p.contact_solref, p.contact_solimp
+    if ref is not None:
+        ref = [float(v) for v in ref]
+        if len(ref) != 2 or ref[0] < 2 * p.timestep or ref[1] <= 0:
+            raise ConfigError(f"physics.contact_solref: [timeconst, dampratio] with timeconst >= 2 timesteps "
+                              f"({2 * p.timestep} s; MuJoCo would raise it silently) and dampratio > 0, got {ref}")
+    if imp is not None:
+        imp = [float(v) for v in imp]
+        if len(imp) != 3 or not 0 < imp[0] <= imp[1] < 1 or imp[2] <= 0:
+            raise ConfigError(f"physics.contact_solimp: [dmin, dmax, width] with 0 < dmin <= dmax < 1 and "
+                              f"width > 0, got {imp}")
+    if ref is None and imp is None:
+        return
+    for g in spec.geoms:
+        if g.contype == 0 and g.conaffinity == 0:  # visual only
+            continue
+        if ref is not None:
+            g.solref = ref
+        if imp is not None:
+            g.solimp = [*imp, *list(g.solimp)[3:]]  # midpoint and power as they were
 
 
 def _id(model, kind, name: str) -> int:

@@ -33,6 +33,14 @@ class Physics:
     impratio: float = 10.0
     cone: str = "elliptic"
     integrator: str = "implicitfast"
+    # Every collider's contact softness, MuJoCo's geom solref [timeconst, dampratio] and solimp [dmin, dmax,
+    # width]; null keeps MuJoCo's defaults ([0.02, 1], [0.9, 0.95, 0.001]). MuJoCo's contact is a spring in
+    # acceleration units, so in newtons it is as soft as the body is light: under the defaults the 22-g peg
+    # gives ~1 mm per newton, and the hand presses it 6 mm into a wall of a hole with 1 mm of clearance
+    # (docs/results/gpu_session40/). [0.01, 1] (the stiffest refsafe allows at 5 ms: 2 timesteps) and
+    # [0.95, 0.99, 0.001] give several times less (tests/scene/test_peg_in_hole.py measures it).
+    contact_solref: list[float] | None = None
+    contact_solimp: list[float] | None = None
 
 
 @dataclass

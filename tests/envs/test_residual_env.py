@@ -548,7 +548,7 @@ def test_a_reach_curriculum_on_asyncs_handle_reach_alone_leaves_the_base_reach_a
     th = per_world_thresholds(e.thresholds(), seg, e.prior.labels)
     P = len(e.subgoals.pairs)
     pq = PairQuantities(torch.full((2, P), 0.03), torch.zeros(2, P), torch.zeros(2, P, 3), torch.zeros(2, P),
-                        torch.full((2, P), 1.0))
+                        torch.full((2, P), 1.0), {})
     done, _ = e.subgoals.reached(pq, seg, th)
     assert done.tolist() == [False, True]
     e.reset()

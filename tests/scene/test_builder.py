@@ -78,6 +78,24 @@ def test_bad_physics_option_is_named():
         build_scene(cfg)
 
 
+@pytest.mark.parametrize("physics, field", [({"contact_solref": [0.004, 1]}, "contact_solref"),
+                                            ({"contact_solimp": [0.99, 0.9, 0.001]}, "contact_solimp")])
+def test_bad_contact_parameters_are_named(physics, field):
+    cfg = SceneConfig.from_dict({"robots": [{"name": "a", "arm": "ur3", "hand": "allegro_right"}], "physics": physics})
+    with pytest.raises(ConfigError, match=f"physics.{field}"):
+        build_scene(cfg)
+
+
+def test_contact_parameters_reach_every_collider():
+    cfg = SceneConfig.from_dict({"robots": [{"name": "a", "arm": "ur3", "hand": "allegro_right"}], "visual": False,
+                                 "physics": {"contact_solref": [0.01, 1], "contact_solimp": [0.95, 0.99, 0.001]}})
+    m = build_scene(cfg).model
+    collides = (m.geom_contype != 0) | (m.geom_conaffinity != 0)
+    assert collides.sum() > 10
+    assert np.allclose(m.geom_solref[collides], [0.01, 1])
+    assert np.allclose(m.geom_solimp[collides, :3], [0.95, 0.99, 0.001])
+
+
 def test_without_meshes_the_robot_colliders_are_what_a_default_render_shows(sync_task, sync_scene):
     """The training scenes (``visual=False``) drop the robot's meshes: their colliders must then be in a
     geom group MuJoCo renders by default (0-2), or the eval video shows the objects without the robot."""
