@@ -9,6 +9,7 @@
 #            results into $OUT. EXTRA: more overrides for training and eval (e.g. ppo.cuda_graph=true).
 #   WARM=<file>: on a machine without the phase before (it was taken back, or the session ended), go on from
 #            that phase's policy_phase*.pt (carried in, e.g. under .bench/) with fresh worlds (train.warm_start).
+# SCENE=<file>: another scene file (e.g. .bench/train_<task>_rigid_scene.pkl, benchmarks/sim_throughput.py --set).
 # TASK=async (default sync) trains another task from .bench/train_<task>_scene.pkl and .bench/processed_<task>
 # (scripts/stage_gpu.sh builds both for TASKS="sync async"). PROCESSED=<dir> another processed demo (e.g.
 # .bench/processed_sync_smooth: the alignment since session 31; .bench/processed_<task> is the one before).
@@ -25,7 +26,7 @@ TASK=${TASK:-sync}
 # in the first's train<PHASE> (session 34's async call did, and its policy was pruned for sync's checkpoint)
 R=${RUNS_DIR:-/tmp/runs/$TASK}
 mkdir -p "$R" "${OUT:-/tmp/out}"
-common=(+task=$TASK sim=$SIM device=$DEVICE scene_file=.bench/train_${TASK}_scene.pkl train.processed=${PROCESSED:-.bench/processed_$TASK}
+common=(+task=$TASK sim=$SIM device=$DEVICE scene_file=${SCENE:-.bench/train_${TASK}_scene.pkl} train.processed=${PROCESSED:-.bench/processed_$TASK}
         hydra.output_subdir=null ${EXTRA:-})
 prev="$R/train$((PHASE - 1))"
 from=()  # what the training goes on from: nothing (phase 1), the phase before on this machine, or WARM

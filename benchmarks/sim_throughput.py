@@ -37,7 +37,7 @@ def load_scene(args) -> Scene:
 
     plugin_loader.load_builtin()
     conf = Path(__file__).resolve().parents[1] / "conf" / "task" / f"{args.task}.yaml"
-    # --set: the task file's fields overridden as Hydra's +task.<key>=<value> would (e.g. physics.contact_solref)
+    # --set: the task file's fields overridden as Hydra's +task.<key>=<value> would (e.g. physics.object_solref)
     merged = OmegaConf.merge(OmegaConf.load(conf), OmegaConf.from_dotlist(list(args.set)))
     task = TASK.build(OmegaConf.to_container(merged, resolve=True))
     return build_scene(task.scene_config(visual=False))
@@ -90,7 +90,7 @@ def main() -> None:
     ap.add_argument("--scene", help="scene file from --export-scene (no URDF assets needed)")
     ap.add_argument("--export-scene", help="write the task's scene to this file and exit")
     ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
-                    help="task file fields to override, e.g. physics.contact_solref=[0.01,1]")
+                    help="task file fields to override, e.g. physics.object_solref=[0.01,1]")
     ap.add_argument("--worlds", default="1024,4096,8192,16384")
     ap.add_argument("--backends", default="mujoco,mujoco_warp")
     ap.add_argument("--substeps", type=int, default=10)

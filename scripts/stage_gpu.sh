@@ -8,6 +8,7 @@
 #                                alignment before session 31 (what the GPU policies trained on)
 #   .bench/processed_sync_smooth/  the same demo processed with today's defaults (docs/results/sync_drift_session31/)
 #   TASKS="sync async": the same scene and processed demo for each (benchmarks/gpu_train_sync.sh TASK=async)
+#   .bench/train_<task>_rigid_scene.pkl  each task's scene with rigid objects (physics.object_solref/solimp)
 #   .bench/warpcache.txz.part*   Warp's kernels for sm_90, compiled here (scripts/warp_cuda_cache.py)
 # Both folders are git-ignored through .git/info/exclude, so a device call copies them only when `carry`
 # names them (docs/gpu.md: which call carries what).
@@ -29,6 +30,10 @@ LEGACY_ALIGN="alignment.smooth_orientation=false"
 for task in ${TASKS:-sync}; do
   if [ ! -f ".bench/train_${task}_scene.pkl" ]; then
     python3 benchmarks/sim_throughput.py --task "$task" --export-scene ".bench/train_${task}_scene.pkl"
+  fi
+  if [ ! -f ".bench/train_${task}_rigid_scene.pkl" ]; then  # rigid objects and table (conf/task/README.md, physics)
+    python3 benchmarks/sim_throughput.py --task "$task" --set "physics.object_solref=[0.01,1]" \
+      "physics.object_solimp=[0.95,0.99,0.001]" --export-scene ".bench/train_${task}_rigid_scene.pkl"
   fi
   if [ ! -f ".bench/processed_${task}/processed.npz" ] || [ ! -f ".bench/processed_${task}_smooth/processed.npz" ]; then
     tmp=$(mktemp -d)

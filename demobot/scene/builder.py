@@ -198,24 +198,32 @@ def _set_physics(spec: mujoco.MjSpec, cfg: SceneConfig) -> None:
     opt.cone, opt.integrator = cones[p.cone], integrators[p.integrator]
 
 
+# A robot collider's weight in MuJoCo's mix of a contact's two geoms' parameters (solmix): with
+# physics.object_solref/solimp set, every contact a robot is in keeps the robot's (MuJoCo's default) softness.
+_ROBOT_SOLMIX = 1e4
+
+
 def _set_contacts(spec: mujoco.MjSpec, p) -> None:
-    """physics.contact_solref / contact_solimp on every geom that collides (robots, objects, table, floor), so
-    that MuJoCo's mix of a contact's two geoms' parameters is the configured one whatever touches what."""
-    ref, imp = p.contact_solref, p.contact_solimp
+    """physics.object_solref / object_solimp on the colliders of the objects and the table (and floor); the robots'
+    colliders keep MuJoCo's defaults and, through solmix, set the parameters of every contact they are in."""
+    ref, imp = p.object_solref, p.object_solimp
     if ref is not None:
         ref = [float(v) for v in ref]
         if len(ref) != 2 or ref[0] < 2 * p.timestep or ref[1] <= 0:
-            raise ConfigError(f"physics.contact_solref: [timeconst, dampratio] with timeconst >= 2 timesteps "
+            raise ConfigError(f"physics.object_solref: [timeconst, dampratio] with timeconst >= 2 timesteps "
                               f"({2 * p.timestep} s; MuJoCo would raise it silently) and dampratio > 0, got {ref}")
     if imp is not None:
         imp = [float(v) for v in imp]
         if len(imp) != 3 or not 0 < imp[0] <= imp[1] < 1 or imp[2] <= 0:
-            raise ConfigError(f"physics.contact_solimp: [dmin, dmax, width] with 0 < dmin <= dmax < 1 and "
+            raise ConfigError(f"physics.object_solimp: [dmin, dmax, width] with 0 < dmin <= dmax < 1 and "
                               f"width > 0, got {imp}")
     if ref is None and imp is None:
         return
     for g in spec.geoms:
         if g.contype == 0 and g.conaffinity == 0:  # visual only
+            continue
+        if not g.contype & (TABLE | OBJECT):  # a robot's
+            g.solmix = _ROBOT_SOLMIX
             continue
         if ref is not None:
             g.solref = ref

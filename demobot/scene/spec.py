@@ -33,14 +33,15 @@ class Physics:
     impratio: float = 10.0
     cone: str = "elliptic"
     integrator: str = "implicitfast"
-    # Every collider's contact softness, MuJoCo's geom solref [timeconst, dampratio] and solimp [dmin, dmax,
-    # width]; null keeps MuJoCo's defaults ([0.02, 1], [0.9, 0.95, 0.001]). MuJoCo's contact is a spring in
-    # acceleration units, so in newtons it is as soft as the body is light: under the defaults the 22-g peg
-    # gives ~1 mm per newton, and the hand presses it 6 mm into a wall of a hole with 1 mm of clearance
-    # (docs/results/gpu_session40/). [0.01, 1] (the stiffest refsafe allows at 5 ms: 2 timesteps) and
-    # [0.95, 0.99, 0.001] give several times less (tests/scene/test_peg_in_hole.py measures it).
-    contact_solref: list[float] | None = None
-    contact_solimp: list[float] | None = None
+    # The contact softness of the objects' and the table's colliders, MuJoCo's geom solref [timeconst, dampratio]
+    # and solimp [dmin, dmax, width]; null keeps MuJoCo's defaults ([0.02, 1], [0.9, 0.95, 0.001]). MuJoCo's contact
+    # is a spring in acceleration units, so in newtons it is as soft as the body is light: under the defaults the
+    # 22-g peg gives ~0.3 mm per newton, and a hand pressed it 5.8 mm into a wall of a hole with 1 mm of clearance
+    # (docs/results/gpu_session40/). [0.01, 1] (the stiffest refsafe allows at 5 ms: 2 timesteps) and [0.95, 0.99,
+    # 0.001] give ~9x less (tests/scene/test_peg_in_hole.py). The robots' colliders keep the defaults and decide
+    # every contact they are in (their solmix), so a hand's grip is what it was: soft pads on rigid parts.
+    object_solref: list[float] | None = None
+    object_solimp: list[float] | None = None
 
 
 @dataclass

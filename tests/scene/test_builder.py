@@ -78,22 +78,25 @@ def test_bad_physics_option_is_named():
         build_scene(cfg)
 
 
-@pytest.mark.parametrize("physics, field", [({"contact_solref": [0.004, 1]}, "contact_solref"),
-                                            ({"contact_solimp": [0.99, 0.9, 0.001]}, "contact_solimp")])
+@pytest.mark.parametrize("physics, field", [({"object_solref": [0.004, 1]}, "object_solref"),
+                                            ({"object_solimp": [0.99, 0.9, 0.001]}, "object_solimp")])
 def test_bad_contact_parameters_are_named(physics, field):
     cfg = SceneConfig.from_dict({"robots": [{"name": "a", "arm": "ur3", "hand": "allegro_right"}], "physics": physics})
     with pytest.raises(ConfigError, match=f"physics.{field}"):
         build_scene(cfg)
 
 
-def test_contact_parameters_reach_every_collider():
+def test_object_contact_parameters_reach_the_objects_and_the_table_and_robots_keep_theirs():
     cfg = SceneConfig.from_dict({"robots": [{"name": "a", "arm": "ur3", "hand": "allegro_right"}], "visual": False,
-                                 "physics": {"contact_solref": [0.01, 1], "contact_solimp": [0.95, 0.99, 0.001]}})
+                                 "objects": [{"name": "peg", "shape": "peg", "pos": [0.45, 0.3]}],
+                                 "physics": {"object_solref": [0.01, 1], "object_solimp": [0.95, 0.99, 0.001]}})
     m = build_scene(cfg).model
-    collides = (m.geom_contype != 0) | (m.geom_conaffinity != 0)
-    assert collides.sum() > 10
-    assert np.allclose(m.geom_solref[collides], [0.01, 1])
-    assert np.allclose(m.geom_solimp[collides, :3], [0.95, 0.99, 0.001])
+    rigid = (m.geom_contype & 3) != 0  # the table's and the objects' bits (builder.TABLE | OBJECT)
+    robot = ((m.geom_contype != 0) | (m.geom_conaffinity != 0)) & ~rigid
+    assert rigid.sum() >= 3 and robot.sum() > 10
+    assert np.allclose(m.geom_solref[rigid], [0.01, 1]) and np.allclose(m.geom_solimp[rigid, :3], [0.95, 0.99, 0.001])
+    assert np.allclose(m.geom_solref[robot], [0.02, 1]) and np.allclose(m.geom_solimp[robot, :3], [0.9, 0.95, 0.001])
+    assert (m.geom_solmix[robot] > 100 * m.geom_solmix[rigid].max()).all()  # a robot's contact keeps its softness
 
 
 def test_without_meshes_the_robot_colliders_are_what_a_default_render_shows(sync_task, sync_scene):

@@ -13,7 +13,7 @@ from demobot.scene.spec import SceneConfig
 HOLE = {"size": [0.08, 0.08, 0.05], "peg_radius": 0.012, "clearance": 0.001, "hole_depth": 0.04}
 
 
-STIFF = {"contact_solref": [0.01, 1.0], "contact_solimp": [0.95, 0.99, 0.001]}
+STIFF = {"object_solref": [0.01, 1.0], "object_solimp": [0.95, 0.99, 0.001]}
 
 
 def _scene(peg_radius: float, physics: dict | None = None):
@@ -85,7 +85,7 @@ def _deepest_under_press(scene, newtons: float) -> float:
 def test_default_contacts_let_a_light_peg_sink_millimetres_and_stiff_ones_do_not():
     """MuJoCo's contact is a spring in acceleration units, so the 22-g peg gives way in proportion to the
     force: 20 N (what a hand's grip and an arm's push reach) sinks it ~6 mm into the hole's floor under
-    MuJoCo's defaults, more than a hole's 1 mm of clearance; physics.contact_solref/solimp as STIFF ~0.7."""
+    MuJoCo's defaults, more than a hole's 1 mm of clearance; physics.object_solref/solimp as STIFF ~0.7."""
     soft = _deepest_under_press(_scene(HOLE["peg_radius"]), 20.0)
     stiff = _deepest_under_press(_scene(HOLE["peg_radius"], STIFF), 20.0)
     assert soft > 4e-3, soft
