@@ -1,6 +1,7 @@
 #!/bin/bash
-# $1 side, $2 extra override
-cd /work/main
+# The second CPU A/B, on rigid objects from the first A/B's rigid side (ckpt 932 as .bench/p_single_ab_rigid932.pt):
+# $1 the side's name (/tmp/ab2/$1), $2 env.assembly_goal=world or =hole. 128 worlds, one core, 1,500 s.
+cd "$(dirname "$0")/../../../.."
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
 python -m demobot +task=single_one_step sim=mujoco sim.nthread=1 scene_file=.bench/train_single_one_step_rigid_scene.pkl \
   train.processed=.bench/processed_single_one_step_smooth stage=train train.num_envs=128 train.iterations=100000 \
