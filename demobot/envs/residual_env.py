@@ -45,9 +45,13 @@ class ResidualEnv(EnvBase):
         prior = prior.to(dev)
         home = torch.as_tensor(info.home_qpos, dtype=torch.float32, device=dev)[self.reader.qpos_adr]
         self.prior = prior if cfg.motion_prior else prior.without_demo(home)
-        self.subgoals = SubGoals(self.task, comps.scene, self.prior, dev, cfg.grasp_region, cfg.assembly_goal)
-        # the hole object's frame keypoints for the peg's rewards (goal_relative); None without an assembly
+        # the hole object's frame keypoints for the peg's rewards (goal_relative) and env.assembly_goal=hole; None
+        # without an assembly
         self.assembly_frame = assembly_frame(self.task, info, dev)
+        if cfg.assembly_goal == "hole" and self.assembly_frame is None:
+            raise ConfigError(f"env.assembly_goal=hole: task '{self.task.task_name}' has no task.assembly (peg, hole)")
+        self.subgoals = SubGoals(self.task, comps.scene, self.prior, dev, cfg.grasp_region,
+                                 self.assembly_frame if cfg.assembly_goal == "hole" else None)
         self.dt = cfg.decimation * float(sim.model.opt.timestep)
         S = self.prior.num_segments
         self.seg_duration = self.prior.seg_duration.to(dev)  # [S] s; computed once, read every step

@@ -64,7 +64,7 @@ def pair_rewards(env, rd, pq, seg, thresholds: dict, events: dict) -> tuple[torc
             _, hole, ids = asm
             goal_frame = env.prior.goals[hole][seg][:, ids]
             if sg.hole_goal is not None:  # a goal carried to the hole now is where the demo's is to the demo's hole
-                goal_frame = torch.where(sg.hole_goal[3][seg].view(-1, 1, 1), rd.kp[hole][:, ids], goal_frame)
+                goal_frame = torch.where(sg.hole_goal.on[seg].view(-1, 1, 1), rd.kp[hole][:, ids], goal_frame)
             frames = {"partner_frame": rd.kp[hole][:, ids], "partner_goal_frame": goal_frame}
         ctx = pair_context(rd, robot, obj, pq.goals[obj], pq.height[:, p], stage, events, thresholds,
                            reach_target=pq.reach_target[:, p], surface=sg.grasp_surface(rd, p), **frames)

@@ -25,6 +25,7 @@ alone arrives 6 and 4 deg off), and in the lift that followed its right hand nev
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -32,6 +33,7 @@ import torch
 
 from demobot.envs.prior import MotionPrior
 from demobot.envs.readout import Readout
+from demobot.errors import ConfigError
 from demobot.tasks.spec import STAGE_TYPES, TaskSpec
 from demobot.utils.frames import from_frame, in_frame
 from demobot.utils.rotations import quat_apply, quat_mul
@@ -49,9 +51,20 @@ class PairQuantities:
     goals: dict  # object -> [N, K, 3] world: the current segment's sub-goal keypoints (SubGoals.goal_keypoints)
 
 
+class HoleGoal(NamedTuple):
+    """env.assembly_goal=hole: the peg whose goal is carried with the hole object, that object, its three frame
+    keypoints (``assembly_frame``'s ids) and ``on`` [S] bool, the segments from task.assembly.from on."""
+    peg: str
+    hole: str
+    ids: torch.Tensor
+    on: torch.Tensor
+
+
 class SubGoals:
     def __init__(self, task: TaskSpec, scene, prior: MotionPrior, device, grasp_region: float | None = None,
-                 assembly_goal: str = "world"):
+                 hole_frame: tuple | None = None):
+        """``hole_frame``: (peg, hole, ids) of ``assembly_frame`` to carry the peg's goal with the hole object
+        (env.assembly_goal=hole); None: every goal is the demo's keypoints."""
         info = scene.info
         robots = [r.name for r in info.robots]
         self.pairs = [(robots.index(task.hands[o.name]), o.name) for o in info.objects if task.hands.get(o.name)]
@@ -87,14 +100,14 @@ class SubGoals:
                              demo_grasp_points(scene, prior, self.pairs, untouched, stage, active, grasp_region)]
         goal_h = torch.stack([prior.goals[o][..., 2].min(-1).values for _, o in self.pairs], 1)  # [S, P]
         self.goal_height = (goal_h - self.table_top).to(device)
-        self.hole_goal = _hole_goal(task, info, prior, device) if assembly_goal == "hole" else None
+        self.hole_goal = None if hole_frame is None else _hole_goal(task, hole_frame, prior.num_segments, device)
 
     def goal_keypoints(self, r: Readout, seg: torch.Tensor, obj: str) -> torch.Tensor:
         """[N, K, 3] world: ``obj``'s sub-goal keypoints in segments ``seg``, the demo's at the keyframe; with
         env.assembly_goal=hole the peg's from the assembly's first segment on are the demo's relative to the
         hole object, carried to where the hole object is now."""
         goal = self.prior.goals[obj][seg]
-        if self.hole_goal is None or obj != self.hole_goal[0]:
+        if self.hole_goal is None or obj != self.hole_goal.peg:
             return goal
         _, hole, ids, on = self.hole_goal
         carried = from_frame(in_frame(goal, self.prior.goals[hole][seg][:, ids]), r.kp[hole][:, ids])
@@ -262,17 +275,11 @@ def demo_grasp_points(scene, prior: MotionPrior, pairs, untouched: torch.Tensor,
     return out
 
 
-def _hole_goal(task: TaskSpec, info, prior: MotionPrior, device):
-    """(peg, hole, ids, on [S] bool) for env.assembly_goal=hole: the hole object's three frame keypoints
-    (assembly_frame's) and the segments, from task.assembly.from on, whose peg goal is carried with it."""
-    from demobot.envs.rewards import assembly_frame
-    from demobot.errors import ConfigError
-
-    asm = assembly_frame(task, info, device)
-    start = (getattr(task, "assembly", None) or {}).get("from")
+def _hole_goal(task: TaskSpec, hole_frame: tuple, num_segments: int, device) -> HoleGoal:
+    """The HoleGoal of ``hole_frame`` (assembly_frame's peg, hole, ids): on from task.assembly.from on."""
+    start = task.assembly.get("from")
     labels = [s.label for s in task.segments]
-    if asm is None or start not in labels:
-        raise ConfigError(f"env.assembly_goal=hole: task '{task.task_name}' needs task.assembly with peg, hole and "
-                          f"from (one of {labels}), got {getattr(task, 'assembly', None)}")
-    on = torch.arange(prior.num_segments, device=device) >= labels.index(start)
-    return (*asm, on)
+    if start not in labels:
+        raise ConfigError(f"env.assembly_goal=hole: task '{task.task_name}' needs task.assembly.from, one of "
+                          f"{labels}, got {start!r}")
+    return HoleGoal(*hole_frame, torch.arange(num_segments, device=device) >= labels.index(start))

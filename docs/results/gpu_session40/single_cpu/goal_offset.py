@@ -24,8 +24,7 @@ def main() -> None:
         labels = [s.label for s in env.task.segments]
         seg = torch.tensor([labels.index("insert")])
         rd = env.reader.read()
-        goal = env.subgoals.goal_keypoints(rd, seg, env.subgoals.hole_goal[0] if env.subgoals.hole_goal else
-                                           env.task.assembly["peg"])[0]
+        goal = env.subgoals.goal_keypoints(rd, seg, env.task.assembly["peg"])[0]
         hole = env.task.assembly["hole"]
         o, q = rd.pos[hole][0], rd.quat[hole][0]
         from demobot.utils.rotations import quat_apply
