@@ -42,6 +42,7 @@ env:                  # the residual-RL environment (demobot/envs/config.py)
   drop_height: 0.01   # m: an object this low during an in-air goal segment was dropped
   fall_height: 0.10   # m below the table top: the object left the table
   topple_drop: 0.03   # m: an object's highest keypoint this far below its start before a goal segment = knocked over (failure); null = off
+  max_qvel: 500.0     # rad/s or m/s: a world with any |qvel| past this blew up: a fault, reset like NaN (faults/blowup; faults/max_qvel logs the largest); null = off
   grasp_region: null  # m: r_grasp to the surface within this of the demo's fingertips at the grasp; null = all (table 2)
   assembly_goal: world  # the peg's sub-goal from task.assembly.from on: world (the demo's keypoints) | hole (relative to the hole, carried to it)
   switch_blend_s: null  # s: after a sub-goal a_demo fades from where it stood into the new segment's demo; null = restarts at once (the report's)

@@ -39,6 +39,12 @@ class EnvConfig:
     fall_height: float = 0.10  # m below the table top: the object left the table
     topple_drop: float | None = 0.03  # m: an object whose highest keypoint sank this far below where it stood
     # at the episode's start, before a goal segment, was knocked over (a failure); None: not checked
+    # rad/s or m/s: a world with any |qvel| component past this is a fault, reset like NaN (its reward 0, its
+    # observation never acted on, so never in the normaliser's statistics); None: not checked. Why: on rigid
+    # objects (physics.object_solref) single_one_step's GPU run had ppo/kl_before_update at 0.4-7.8 (the normaliser's
+    # update alone moved the policy) and explained variance at -46 in the iterations its inserts came, then lost
+    # them (docs/results/gpu_session41/); CPU draws of its policies reach ~64 rad/s (a peg spun in the grasp)
+    max_qvel: float | None = 500.0
     # m: r_grasp measures to the object's surface within this of the demo's fingertips at the grasp (the part
     # the person held); None: the whole surface (table 2)
     grasp_region: float | None = None
@@ -98,6 +104,8 @@ class EnvConfig:
                 raise ConfigError(f"env.{name} must be >= 0, got {getattr(cfg, name)}")
         if cfg.topple_drop is not None and cfg.topple_drop <= 0:
             raise ConfigError(f"env.topple_drop must be positive or null, got {cfg.topple_drop}")
+        if cfg.max_qvel is not None and cfg.max_qvel <= 0:
+            raise ConfigError(f"env.max_qvel must be positive or null, got {cfg.max_qvel}")
         if cfg.delta_reach_rot is not None and cfg.delta_reach_rot <= 0:
             raise ConfigError(f"env.delta_reach_rot must be positive or null, got {cfg.delta_reach_rot}")
         for name in ("reach_min_phase", "goal_min_phase"):

@@ -360,7 +360,9 @@ class ResidualEnv(EnvBase):
         target, qd_des = self.targets_and_velocity(action)
         self.sim.step(self.cfg.decimation, self.c.actuator.control(target, qd_des))
         nan, overflow = self.sim.nan(), self.sim.overflow()
-        fault = nan | overflow
+        speed = self.sim.get("qvel").abs().amax(1)  # [N] the fastest joint or free-body component
+        blowup = speed > self.cfg.max_qvel if self.cfg.max_qvel is not None else torch.zeros_like(nan)
+        fault = nan | overflow | blowup
         rd = self.reader.read()
         seg = self.seg.clone()  # this step's segment; self.seg advances in place below
         th = per_world_thresholds(self.thresholds(), seg, self.prior.labels)  # a curriculum's segments: [N] tensors
@@ -412,12 +414,14 @@ class ResidualEnv(EnvBase):
         self.ep_return += reward
         self.ep_len += 1
         done = terminated | truncated
-        self.stats.step(reward, parts, fault, overflow, nan, seg=seg,
+        self.stats.step(reward, parts, fault, overflow, nan, seg=seg, blowup=blowup, speed=speed,
                         seg_ok=done_seg & ~fault, seg_fail=done & ~success & ~done_seg)
         self.stats.episodes(done, self.seg + success.long(), self.start_seg, success, self.ep_return,
                             self.ep_len, fell | dropped, timed_out)
-        return (self.observe(rd), reward.unsqueeze(1), done.unsqueeze(1), terminated.unsqueeze(1),
-                truncated.unsqueeze(1))
+        # a faulted world is reset next: its last observation is only the terminal one (not bootstrapped), zeroed
+        # like NaN so a blown-up state's velocities reach neither the value net's batch nor anything else
+        obs = torch.where(fault.unsqueeze(1), torch.zeros((), device=self.device), self.observe(rd))
+        return (obs, reward.unsqueeze(1), done.unsqueeze(1), terminated.unsqueeze(1), truncated.unsqueeze(1))
 
     # --- state for checkpoints -----------------------------------------------------------------------
     def state_dict(self) -> dict:
@@ -472,7 +476,8 @@ class EpisodeStats:
         z = lambda: torch.zeros((), device=self.device)  # noqa: E731
         self.reward = z()
         self.term_sums = {k: z() for k in self.terms}
-        self.faults, self.overflow, self.nan = z(), z(), z()
+        self.faults, self.overflow, self.nan, self.blowup = z(), z(), z(), z()
+        self.max_qvel = z()  # the largest finite |qvel| component any world had since the last pop
         # per segment: segments completed / ended there unfinished (the threshold curricula's metrics); each
         # table-2 stage's counts are their sums over its segments (seg_stage [S]), so a curriculum with
         # ``segments`` (async's handle reach apart from its base's) and one on the whole stage read the same counts
@@ -487,8 +492,8 @@ class EpisodeStats:
         self.clear()
 
     def _sums(self) -> list[torch.Tensor]:
-        return [self.reward, *self.term_sums.values(), self.faults, self.overflow, self.nan, self.seg_ok,
-                self.seg_fail]
+        return [self.reward, *self.term_sums.values(), self.faults, self.overflow, self.nan, self.blowup,
+                self.max_qvel, self.seg_ok, self.seg_fail]
 
     def clear(self):
         """Zero the sums in place and drop what the ring holds unread."""
@@ -498,7 +503,7 @@ class EpisodeStats:
         self._start, self._n = (self._start + self._n) % self.capacity, 0
         self._finished: list[dict] = []
 
-    def step(self, reward, parts, fault, overflow, nan, seg, seg_ok, seg_fail):
+    def step(self, reward, parts, fault, overflow, nan, seg, seg_ok, seg_fail, blowup=None, speed=None):
         self.seg_ok.index_add_(0, seg, seg_ok.float())
         self.seg_fail.index_add_(0, seg, seg_fail.float())
         self.reward += reward.sum()
@@ -507,6 +512,10 @@ class EpisodeStats:
         self.faults += fault.sum()
         self.overflow += overflow.sum()
         self.nan += nan.sum()
+        if blowup is not None:
+            self.blowup += blowup.sum()
+        if speed is not None:
+            self.max_qvel.copy_(torch.maximum(self.max_qvel, speed.nan_to_num(0.0, 0.0, 0.0).amax()))
 
     def episodes(self, done, subgoals, start, success, ret, length, dropped, timeout):
         """Write this step's outcome of every world and its done mask into the ring's next row."""
@@ -551,7 +560,8 @@ class EpisodeStats:
         out = {"reward/total": float(self.reward) / n,
                **{f"reward/{k}": float(v) / n for k, v in self.term_sums.items()},
                "faults/worlds_reset": float(self.faults), "faults/overflow": float(self.overflow),
-               "faults/nan": float(self.nan)}
+               "faults/nan": float(self.nan), "faults/blowup": float(self.blowup),
+               "faults/max_qvel": float(self.max_qvel)}
         ok, attempts = self._by_stage(self.seg_ok).tolist(), self._by_stage(self.seg_ok + self.seg_fail).tolist()
         for name, k, a in zip(STAGE_TYPES, ok, attempts):  # reach_success_rate, ..., goal_success_rate
             out[f"{name}_success_rate"] = k / a if a else 0.0  # drive reach_threshold and goal_threshold

@@ -166,3 +166,30 @@ def test_threshold_anneal_with_segments_keys_its_threshold_by_segment_and_reads_
     for bad in ("reach_handle", []):
         with pytest.raises(ValueError, match="segments"):
             ReachThreshold(segments=bad)
+
+
+def test_insert_threshold_config_anneals_delta_goal_in_the_insert_alone(builtin):
+    """conf/curriculum/insert_threshold.yaml beside goal_threshold: the insert's delta_goal starts at 5 cm and is
+    judged on the insert's own completions; the carry's 0.98 does not move it, the other goal segments keep
+    goal_threshold's; per_world_thresholds gives the insert's worlds its value."""
+    from demobot.curricula.registry import CURRICULUM
+    from demobot.envs.subgoals import per_world_thresholds
+    from omegaconf import OmegaConf
+    from tests.conftest import compose_config
+
+    cfg = compose_config("+task=single_one_step", "+curriculum=[goal_threshold,insert_threshold]")
+    cur = {k: CURRICULUM.build(OmegaConf.to_container(v, resolve=True)) for k, v in cfg.curriculum.items()}
+    ins = cur["insert_threshold"]
+    assert ins.thresholds() == {"delta_goal@insert": pytest.approx(0.05)}
+    assert cur["goal_threshold"].thresholds() == {"delta_goal": pytest.approx(0.15)}
+    stats = {"goal_success_rate": 0.64, "goal_attempts": 1800, "segment/carry_success_rate": 0.98,
+             "segment/carry_attempts": 600, "segment/insert_success_rate": 0.0, "segment/insert_attempts": 600}
+    for _ in range(11):  # min_iterations: the insert at 0 of 600 demotes, but 5 cm is its start already
+        ins.update(stats)
+    assert ins.thresholds()["delta_goal@insert"] == pytest.approx(0.05)
+    for _ in range(11):  # the peg on the mouth meets 5 cm: the insert promotes on its own rate
+        ins.update({**stats, "segment/insert_success_rate": 0.9})
+    assert ins.thresholds()["delta_goal@insert"] == pytest.approx(0.04)
+    labels = ["reach", "lift", "carry", "align", "insert"]
+    th = per_world_thresholds({"delta_goal": 0.0082, **ins.thresholds()}, torch.tensor([2, 4]), labels)
+    assert th["delta_goal"].tolist() == pytest.approx([0.0082, 0.04])

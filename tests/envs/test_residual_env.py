@@ -135,6 +135,30 @@ def test_a_nan_world_is_reset_and_counted_never_crashes(sync_processed):
     assert e.stats.pop()["faults/worlds_reset"] >= 1
 
 
+def test_a_world_past_max_qvel_is_a_fault_reset_and_counted_and_off_with_null(sync_processed):
+    """A peg thrown at 1,000 m/s (a blown-up contact) ends its world as a fault: reward 0, its observation zeroed,
+    the world reset, faults/blowup counted and faults/max_qvel the speed; the other world goes on. With
+    env.max_qvel=null the same world is only logged."""
+    for off in (False, True):
+        e = env_for(sync_processed, *(["env.max_qvel=null"] if off else []))
+        td = e.reset()
+        peg = e.sim.info.object("peg")
+        qvel = e.sim.get("qvel").clone()
+        qvel[1, peg.dof_adr] = 1000.0  # x, m/s
+        e.sim.set("qvel", qvel)
+        td["action"] = torch.zeros(2, e.nu)
+        out, td = e.step_and_maybe_reset(td)
+        stats = e.stats.pop()
+        assert stats["faults/max_qvel"] > 500.0
+        if off:
+            assert stats["faults/blowup"] == 0 and not out["next", "terminated"][1].item()
+            continue
+        assert out["next", "terminated"].tolist() == [[False], [True]]
+        assert out["next", "reward"][1].item() == 0.0 and out["next", "observation"][1].abs().max().item() == 0.0
+        assert e.sim.get("qvel")[1].abs().max().item() < 1.0  # reset
+        assert stats["faults/blowup"] == 1 and stats["faults/worlds_reset"] == 1
+
+
 def test_state_dict_round_trip_replays_identically(sync_processed):
     e = env_for(sync_processed, "reset.pos_noise=0.1")
     td = e.reset()
