@@ -103,6 +103,7 @@ ppo:                  # report table 4 (demobot/rl/ppo.py: PPOConfig)
   action_bound: null    # rad; null = method.residual_clip
   max_grad_norm: 1.0
   empirical_normalization: true
+  obs_clip: null       # clamp the normalised observation to +-obs_clip (null: off, table 4's; docs/rl.md)
   value_normalization: true
   init_noise_std: 0.1
   cuda_graph: false    # GPU: replay the update's minibatch step from a captured CUDA graph (less host overhead)

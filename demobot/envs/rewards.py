@@ -40,13 +40,13 @@ def assembly_frame(task, info, device=None) -> tuple[str, str, torch.Tensor] | N
 
 def pair_context(rd, robot: int, obj: str, goal_keypoints, height, stage, events: dict,
                  thresholds: dict, reach_target=None, surface=None, partner_frame=None,
-                 partner_goal_frame=None) -> RewardContext:
+                 partner_goal_frame=None, reach_path_target=None) -> RewardContext:
     """The reward terms' view of one (hand, object) pair from a :class:`~demobot.envs.readout.Readout`."""
     surface = rd.surface[obj] if surface is None else surface  # None: the whole surface (SubGoals.grasp_surface)
     return RewardContext(hand_pos=rd.palm[:, robot], fingertips=rd.tips[:, robot], object_com=rd.com[obj],
                          object_surface=surface, object_keypoints=rd.kp[obj], goal_keypoints=goal_keypoints,
                          object_height=height, stage=stage, events=events, thresholds=thresholds,
-                         reach_target=reach_target, partner_frame=partner_frame,
+                         reach_target=reach_target, reach_path_target=reach_path_target, partner_frame=partner_frame,
                          partner_goal_frame=partner_goal_frame)
 
 
@@ -58,6 +58,9 @@ def pair_rewards(env, rd, pq, seg, thresholds: dict, events: dict) -> tuple[torc
     total = torch.zeros(env.n, device=env.device)
     parts: dict[str, torch.Tensor] = {k: torch.zeros(env.n, device=env.device) for k in env.c.rewards.terms}
     asm = env.assembly_frame
+    path = None  # where the demo's palm is now, for a term that scores the way to the grasp (reach_path)
+    if any(getattr(t, "uses_reach_path", False) for t in env.c.rewards.terms.values()):
+        path = sg.reach_path_targets(rd, seg, env._clock(), env.cfg.temporal_segments)
     for p, (robot, obj) in enumerate(sg.pairs):
         frames = {}
         if asm is not None and obj == asm[0]:  # the peg's pair: the hole object's frame, now and at the sub-goal
@@ -67,7 +70,8 @@ def pair_rewards(env, rd, pq, seg, thresholds: dict, events: dict) -> tuple[torc
                 goal_frame = torch.where(sg.hole_goal.on[seg].view(-1, 1, 1), rd.kp[hole][:, ids], goal_frame)
             frames = {"partner_frame": rd.kp[hole][:, ids], "partner_goal_frame": goal_frame}
         ctx = pair_context(rd, robot, obj, pq.goals[obj], pq.height[:, p], stage, events, thresholds,
-                           reach_target=pq.reach_target[:, p], surface=sg.grasp_surface(rd, p), **frames)
+                           reach_target=pq.reach_target[:, p], surface=sg.grasp_surface(rd, p),
+                           reach_path_target=None if path is None else path[:, p], **frames)
         r, terms = env.c.rewards(ctx)
         on = active[:, p].float()
         total += on * r

@@ -93,6 +93,9 @@ class SubGoals:
         # the grasp wherever the object was, and r_reach pulled the hand off the object (learning_log session 24)
         offset, quat = demo_reach_poses(scene, prior, self.pairs, ~moved)
         self.reach_offset, self.reach_quat = offset.to(device), quat.to(device)
+        # [T, P, 3] the demo's palm at every frame relative to its object, as reach_offset is at the keyframes
+        # (the reach_path reward's target: reach_path_targets)
+        self.palm_path = demo_palm_path(scene, prior, self.pairs, ~moved).to(device)
         self.symmetric = [info.object(o).axis_symmetric for _, o in self.pairs]
         # [P] indices into each pair's object surface points that r_grasp measures to (env.grasp_region);
         # None: all of them
@@ -115,9 +118,23 @@ class SubGoals:
 
     def reach_targets(self, r: Readout, seg: torch.Tensor) -> torch.Tensor:
         """[N, P, 3] world: each pair's reach target in segments ``seg`` (its offset carried with the object)."""
+        return self._carried(r, self.reach_offset[seg])
+
+    def reach_path_targets(self, r: Readout, seg: torch.Tensor, t: torch.Tensor, segmented: bool = True) -> torch.Tensor:
+        """[N, P, 3] world: where the demo's palm is ``t`` [N] s into segments ``seg`` (into the episode if not
+        ``segmented``; its frame held at the segment's keyframe once the demo's time there is over), carried with
+        each pair's object as the reach target is: the way the person's hand came to the object, moved to where
+        the object is now."""
+        f = t * self.prior.fps + (self.prior.seg_start[seg].float() if segmented else 0.0)
+        frame = torch.minimum(f.round().long(), self.prior.seg_end[seg])  # [N]
+        return self._carried(r, self.palm_path[frame])
+
+    def _carried(self, r: Readout, offsets: torch.Tensor) -> torch.Tensor:
+        """[N, P, 3] world: each pair's ``offsets`` [N, P, 3] from its object's origin (in the object's frame, world
+        axes for an axis-symmetric object) carried to where the object is now."""
         target = []
         for p, (_, obj) in enumerate(self.pairs):
-            offset = self.reach_offset[seg, p]  # [N, 3]
+            offset = offsets[:, p]  # [N, 3]
             if not self.symmetric[p]:
                 offset = quat_apply(r.quat[obj], offset)
             target.append(r.pos[obj] + offset)
@@ -242,6 +259,26 @@ def demo_reach_poses(scene, prior: MotionPrior, pairs, untouched: torch.Tensor) 
             mujoco.mju_mat2Quat(q, np.ascontiguousarray(palm_rot).reshape(9))
             out[i, p], quat[i, p] = torch.as_tensor(offset), torch.as_tensor(q)
     return out, quat
+
+
+def demo_palm_path(scene, prior: MotionPrior, pairs, untouched: torch.Tensor) -> torch.Tensor:
+    """[T, P, 3] the demo's palm at every frame relative to its object's origin (kinematics only), as
+    :func:`demo_reach_poses` gives it at the keyframes: in the object's frame (world axes for an axis-symmetric
+    object), from the object's initial pose in the segments that have not moved it by their end (``untouched``
+    [S, P], as there: a reach's object stands still)."""
+    info = scene.info
+    d = mujoco.MjData(scene.model)
+    T = prior.q.shape[0]
+    out = torch.zeros(T, len(pairs), 3)
+    seg_of = torch.bucketize(torch.arange(T), prior.seg_end.cpu()).clamp(max=prior.num_segments - 1)  # [T]
+    for f in range(T):
+        _pose_demo_keyframe(scene, d, prior, f)
+        for p, (r, obj) in enumerate(pairs):
+            o = info.object(obj)
+            pos, rot = _object_pose(d, o, bool(untouched[seg_of[f], p]))
+            offset = d.xpos[info.robots[r].palm_body] - pos
+            out[f, p] = torch.as_tensor(offset if o.axis_symmetric else rot.T @ offset)
+    return out
 
 
 def demo_grasp_points(scene, prior: MotionPrior, pairs, untouched: torch.Tensor, stage: torch.Tensor,

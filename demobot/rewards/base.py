@@ -30,6 +30,9 @@ class RewardContext:
     reach_target: torch.Tensor | None = None
     # [N,3,3] in the peg's context of a task with an assembly (task.assembly: peg, hole): three of the hole
     # object's keypoints that span its frame, now and at the sub-goal; None for every other pair
+    # [N,3] where the demo's palm is at this step of the segment, carried with the object (SubGoals.reach_path_targets);
+    # None: not computed (no term asks for it, or no env)
+    reach_path_target: torch.Tensor | None = None
     partner_frame: torch.Tensor | None = None
     partner_goal_frame: torch.Tensor | None = None
 
@@ -37,6 +40,12 @@ class RewardContext:
         """Palm to the reach target (or to the object's centre of mass without one)."""
         target = self.object_com if self.reach_target is None else self.reach_target
         return torch.linalg.norm(self.hand_pos - target, dim=-1)
+
+    def d_h2path(self) -> torch.Tensor:
+        """Palm to where the demo's palm is now, carried with the object (to the reach target without it)."""
+        if self.reach_path_target is None:
+            return self.d_h2o()
+        return torch.linalg.norm(self.hand_pos - self.reach_path_target, dim=-1)
 
     def d_f2o(self) -> torch.Tensor:
         """Mean over fingertips of the distance to the closest sampled surface point."""

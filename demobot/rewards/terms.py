@@ -24,6 +24,25 @@ class Reach(RewardTerm):
         return 1 - torch.tanh(ctx.d_h2o() / self.std)
 
 
+@REWARD_TERM.register("reach_path")
+class ReachPath(RewardTerm):
+    """r_reach on the way there: 1 - tanh(d / std), d the palm to where the demo's palm is at this step of the
+    segment, carried with the object (the env's ``reach_path_target``; the reach target where there is none).
+    Why: r_reach pays the palm's distance to the grasp from the segment's first step, so the residual's best is
+    the straight line at its clip, and async's right hand crossed it into the handle's side, which falls over
+    at a touch (16 of 28 early ends, ``docs/results/gpu_session41/``); the demo's hand comes over the object
+    first and down onto it. Beside ``reach`` with reach's stages lacking ``reach``."""
+
+    uses_reach_path = True  # pair_rewards computes the path's target only for a term that says so
+
+    def __init__(self, std: float = 0.1, **kw):
+        super().__init__(**kw)
+        self.std = std
+
+    def value(self, ctx: RewardContext) -> torch.Tensor:
+        return 1 - torch.tanh(ctx.d_h2path() / self.std)
+
+
 @REWARD_TERM.register("grasp")
 class Grasp(RewardTerm):
     """r_grasp = 1 - tanh(d_f2o / std): fingertips to the object's closest surface points."""

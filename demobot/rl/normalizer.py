@@ -17,15 +17,21 @@ class EmpiricalNormalizer(nn.Module):
         eps: added to the variance, so a constant feature maps to ``x - mean`` scaled by ``1/sqrt(eps)``
             at most instead of dividing by zero (rsl_rl's 1e-2).
         until: stop updating once this many samples were seen (``None``: never stop).
+        clip: ``forward`` clamps its output to [-clip, clip] (``None``: no clamp; rl_games clips at 5, legged_gym
+            at 100): one state far outside the statistics, e.g. a peg spun in a jammed grasp, otherwise feeds the
+            networks hundreds of standard deviations, where the normaliser's smallest move changes their output.
 
     Buffers: ``mean`` [F], ``var`` [F] (float32, population variance), ``count`` [] (int64 samples seen).
     Before the first :meth:`update` the map is ``x / sqrt(1 + eps)``.
     """
 
-    def __init__(self, shape: int, eps: float = 1e-2, until: int | None = None):
+    def __init__(self, shape: int, eps: float = 1e-2, until: int | None = None, clip: float | None = None):
         super().__init__()
+        if clip is not None and clip <= 0:
+            raise ValueError(f"clip must be positive or None, got {clip}")
         self.eps = float(eps)
         self.until = until
+        self.clip = float("inf") if clip is None else float(clip)  # a float attribute: scripts and exports as it is
         self.register_buffer("mean", torch.zeros(shape))
         self.register_buffer("var", torch.ones(shape))
         self.register_buffer("count", torch.zeros((), dtype=torch.long))
@@ -36,8 +42,13 @@ class EmpiricalNormalizer(nn.Module):
         return torch.sqrt(self.var + self.eps)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        """``x`` [..., F] -> normalised [..., F]."""
-        return (x - self.mean) / torch.sqrt(self.var + self.eps)
+        """``x`` [..., F] -> normalised [..., F] (clamped to +-clip)."""
+        z = (x - self.mean) / torch.sqrt(self.var + self.eps)
+        return z if self.clip == float("inf") else z.clamp(-self.clip, self.clip)
+
+    def z_max(self, x: torch.Tensor) -> torch.Tensor:
+        """[] the largest |normalised| component of ``x`` [..., F] before any clamp (a device scalar)."""
+        return ((x - self.mean) / torch.sqrt(self.var + self.eps)).abs().amax()
 
     def inverse(self, y: torch.Tensor) -> torch.Tensor:
         """Normalised ``y`` [..., F] -> ``y * sqrt(var + eps) + mean`` [..., F] (exact inverse of forward)."""

@@ -65,14 +65,15 @@ class ValueNet(nn.Module):
 
 
 def build_actor_critic(obs_dim: int, act_dim: int, hidden: Sequence[int] = (512, 256, 128), activation: str = "elu",
-                       init_noise_std: float = 0.1, device: str | torch.device = "cpu"
+                       init_noise_std: float = 0.1, device: str | torch.device = "cpu", obs_clip: float | None = None
                        ) -> tuple[ProbabilisticActor, ValueOperator, EmpiricalNormalizer]:
     """Build ``(actor, critic, obs_normalizer)``; both networks read "observation" through ``obs_normalizer``.
 
     ``actor(td)`` writes "loc", "scale", "action" and :data:`LOG_PROB_KEY`; it samples unless an
     exploration type says otherwise (``tensordict.nn.set_interaction_type``). ``critic(td)`` writes "state_value".
+    ``obs_clip``: the normalised observation both read is clamped to +-obs_clip (None: not clamped).
     """
-    obs_normalizer = EmpiricalNormalizer(obs_dim)
+    obs_normalizer = EmpiricalNormalizer(obs_dim, clip=obs_clip)
     actor_mlp = mlp(obs_dim, act_dim, hidden, activation)
     nn.init.zeros_(actor_mlp[-1].weight)
     nn.init.zeros_(actor_mlp[-1].bias)

@@ -82,6 +82,11 @@ class PPOConfig:
     action_bound: float | None = None  # None: no bound; ppo_config fills in method.residual_clip
     max_grad_norm: float = 1.0
     empirical_normalization: bool = True
+    # the normalised observation clamped to +-obs_clip before both networks (None: not clamped, table 4's). Why:
+    # single_one_step on rigid objects had iterations where the normaliser's update alone moved the rollout's
+    # policy by a KL of 0.3-7.7 (~1e-5 elsewhere) and the value's explained variance fell to -46
+    # (docs/results/gpu_session41/, single_insert_session42/): a few states far outside the statistics
+    obs_clip: float | None = None
     value_normalization: bool = True
     hidden_dims: tuple[int, ...] = (512, 256, 128)
     activation: str = "elu"
@@ -169,7 +174,7 @@ class PPO:
                              f"ppo.max_learning_rate ({cfg.max_learning_rate})")
         self.device = torch.device(device)
         self.actor, self.critic, self.obs_normalizer = build_actor_critic(
-            obs_dim, act_dim, cfg.hidden_dims, cfg.activation, cfg.init_noise_std, self.device)
+            obs_dim, act_dim, cfg.hidden_dims, cfg.activation, cfg.init_noise_std, self.device, cfg.obs_clip)
         self.actor_mean = actor_mean_module(self.actor)
         self._actor_net = next(m for m in self.actor.modules() if isinstance(m, GaussianActorNet))
         self.value_normalizer = EmpiricalNormalizer(1).to(self.device)
@@ -270,6 +275,8 @@ class PPO:
                 self.value_normalizer.update(raw_returns.reshape(-1, 1))
             data["value_target"] = self.value_normalizer(raw_returns)
         flat = data.select(*_TRAIN_KEYS).reshape(-1)
+        # the batch's largest |normalised observation| (before obs_clip): states far outside the statistics
+        z_max = self.obs_normalizer.z_max(flat["observation"])
         n = flat.numel()
         num_mini_batches = cfg.mini_batches(n)
         sync_free = self._sync_free and self._prepare_sync_free(flat, num_mini_batches)
@@ -298,6 +305,7 @@ class PPO:
         stats = dict(zip(_STEP_STATS, (sums / steps).tolist()))
         stats.update(
             kl_before_update=float(kl_before_update),
+            obs_z_max=float(z_max),
             lr=self.learning_rate,
             value_mean=float(raw_values.mean()),
             return_mean=float(raw_returns.mean()),

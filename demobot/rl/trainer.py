@@ -41,6 +41,8 @@ def ppo_config(cfg) -> PPOConfig:
         raw["hidden_dims"] = tuple(raw["hidden_dims"])
     if raw.get("action_bound") is None:  # the env's residual clip (None under ablation no_clip: no bound)
         raw["action_bound"] = (cfg.get("method") or {}).get("residual_clip")
+    if raw.get("obs_clip") is not None and raw["obs_clip"] <= 0:
+        raise ConfigError(f"ppo.obs_clip must be positive or null, got {raw['obs_clip']}")
     if raw.get("bound_loss_coef", 0.0) < 0:
         raise ConfigError(f"ppo.bound_loss_coef must be >= 0, got {raw['bound_loss_coef']}")
     return PPOConfig(**raw)

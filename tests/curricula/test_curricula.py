@@ -193,3 +193,35 @@ def test_insert_threshold_config_anneals_delta_goal_in_the_insert_alone(builtin)
     labels = ["reach", "lift", "carry", "align", "insert"]
     th = per_world_thresholds({"delta_goal": 0.0082, **ins.thresholds()}, torch.tensor([2, 4]), labels)
     assert th["delta_goal"].tolist() == pytest.approx([0.0082, 0.04])
+
+
+def test_a_threshold_per_goal_segment_keeps_the_aligns_failures_from_being_pooled_with_the_carrys(builtin):
+    """goal_threshold on the carry alone beside align_threshold and insert_threshold (single_one_step): the align at
+    0.9 tightens its own threshold (2 -> 1.6 cm), then at 0 of 130 loosens it back, while the carry's 0.98 keeps
+    tightening the carry's; per_world_thresholds gives each goal segment's worlds its own value."""
+    from demobot.curricula.registry import CURRICULUM
+    from demobot.envs.subgoals import per_world_thresholds
+    from omegaconf import OmegaConf
+    from tests.conftest import compose_config
+
+    cfg = compose_config("+task=single_one_step", "+curriculum=[goal_threshold,align_threshold,insert_threshold]",
+                         "curriculum.goal_threshold.segments=[carry]", "curriculum.goal_threshold.start=0.00422",
+                         "curriculum.goal_threshold.promote_at=0.7")
+    cur = {k: CURRICULUM.build(OmegaConf.to_container(v, resolve=True)) for k, v in cfg.curriculum.items()}
+    stats = {"goal_success_rate": 0.5, "goal_attempts": 260, "segment/carry_success_rate": 0.98,
+             "segment/carry_attempts": 130, "segment/align_success_rate": 0.0, "segment/align_attempts": 130}
+    for _ in range(11):  # min_iterations; goal_threshold (its file's settle 0, min_iterations 1) decides every one
+        for c in cur.values():
+            c.update({**stats, "segment/align_success_rate": 0.9})
+    assert cur["align_threshold"].thresholds() == {"delta_goal@align": pytest.approx(0.016)}
+    for _ in range(22):  # settle 11, then min_iterations 11
+        for c in cur.values():
+            c.update(stats)
+    assert cur["align_threshold"].thresholds() == {"delta_goal@align": pytest.approx(0.02)}  # loosened by 1/0.8
+    assert cur["goal_threshold"].thresholds()["delta_goal@carry"] < 0.00422  # the carry's own rate tightened it
+    labels = ["reach", "lift", "carry", "align", "insert"]
+    th = {"delta_goal": 0.02}
+    for c in cur.values():
+        th.update(c.thresholds())
+    out = per_world_thresholds(th, torch.tensor([2, 3, 4]), labels)
+    assert out["delta_goal"].tolist() == pytest.approx([th["delta_goal@carry"], 0.02, 0.05])

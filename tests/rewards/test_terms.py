@@ -195,3 +195,15 @@ def test_goal_depth_config_pays_the_depth_in_the_hole_not_the_hole_lowered_to_th
     assert float(build("goal", std=0.1).value(ctx)[1]) == pytest.approx(1.0, abs=1e-6)
     ctx.object_keypoints, ctx.partner_frame = peg.expand(2, -1, -1), hole.expand(2, -1, -1)
     assert depth.value(ctx).tolist() == pytest.approx([1.0, 1.0], abs=1e-6)
+
+
+def test_reach_path_scores_the_palm_to_the_demos_palm_now_and_falls_back_to_the_reach_target(ctx, builtin):
+    """reach_path (std 0.1): world 0's palm on the path's point, world 1's 0.1 m from it; without a path target
+    (no env) it measures to the reach target, as reach does."""
+    term = build("reach_path")
+    ctx.reach_path_target = torch.tensor([[0.3, 0.0, 0.05], [0.0, 0.1, 0.05]])
+    assert torch.allclose(term.value(ctx), torch.tensor([1.0, 1 - math.tanh(1.0)]))
+    ctx.reach_path_target = None
+    ctx.reach_target = torch.tensor([[0.3, 0.0, 0.05], [0.0, 0.0, 0.15]])
+    assert torch.allclose(term.value(ctx), torch.tensor([1.0, 1 - math.tanh(1.0)]))
+    assert term.uses_reach_path and not getattr(build("reach"), "uses_reach_path", False)

@@ -47,3 +47,21 @@ def test_state_dict_carries_stats_and_exports():
     torch.testing.assert_close(b(x), a(x))
     exported = torch.export.export(a, (x,))  # plain tensor ops: exports with the policy
     torch.testing.assert_close(exported.module()(x), a(x))
+
+
+def test_clip_clamps_the_normalised_output_and_z_max_reads_it_before_the_clamp():
+    """A state 1,000 standard deviations out (the first feature) reaches the networks at +-clip; z_max says how far
+    out it was. The clamp exports with the module, and clip=None is the unclamped map."""
+    norm = EmpiricalNormalizer(2, eps=0.0, clip=5.0)
+    norm.update(torch.tensor([[-1.0, 0.0], [1.0, 2.0]]))  # mean (0, 1), std (1, 1)
+    x = torch.tensor([[1000.0, 1.5], [-3.0, -10.0]])
+    torch.testing.assert_close(norm(x), torch.tensor([[5.0, 0.5], [-3.0, -5.0]]))
+    assert float(norm.z_max(x)) == 1000.0
+    exported = torch.export.export(norm, (x,))
+    torch.testing.assert_close(exported.module()(x), norm(x))
+    free = EmpiricalNormalizer(2, eps=0.0)
+    free.load_state_dict(norm.state_dict())  # the clip is a setting, not a statistic
+    torch.testing.assert_close(free(x), torch.tensor([[1000.0, 0.5], [-3.0, -11.0]]))
+    import pytest
+    with pytest.raises(ValueError, match="clip"):
+        EmpiricalNormalizer(2, clip=0.0)

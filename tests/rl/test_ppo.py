@@ -82,7 +82,7 @@ def test_update_stats_and_tiny_batch():
     ppo = PPO(5, 3, PPOConfig(**SMALL))
     stats = ppo.update(fake_batch(ppo=ppo))
     for k in ("loss_policy", "loss_value", "loss_entropy", "entropy", "kl", "lr", "clip_fraction", "value_mean",
-              "explained_variance"):
+              "explained_variance", "obs_z_max"):
         assert k in stats and torch.isfinite(torch.tensor(stats[k])), k
     tiny = fake_batch(n=1, t=3, ppo=ppo)  # 3 samples < 32 minibatches: 3 minibatches of one
     assert torch.isfinite(torch.tensor(list(ppo.update(tiny).values()))).all()
@@ -252,3 +252,17 @@ def test_ppo_config_bounds_the_mean_at_the_residual_clip_unless_told():
     assert ppo_config(compose_config("ppo.action_bound=0.5")).action_bound == 0.5
     with pytest.raises(ConfigError, match="bound_loss_coef"):
         ppo_config(compose_config("ppo.bound_loss_coef=-1"))
+
+
+def test_obs_clip_bounds_what_both_networks_read_and_obs_z_max_reports_the_batchs_outlier():
+    """ppo.obs_clip=5: an observation 1e6 out moves the actor's mean and the value no further than one at +5
+    standard deviations does; the update reports the batch's largest |z| before the clamp."""
+    ppo = PPO(5, 3, PPOConfig(obs_clip=5.0, **SMALL))
+    batch = fake_batch(ppo=ppo)
+    torch.nn.init.normal_(ppo._actor_net.net[-1].weight)  # a fresh actor's last layer is zero: every mean the same
+    far, edge = torch.zeros(1, 5), torch.zeros(1, 5)
+    far[0, 0], edge[0, 0] = 1e6, 5.0 * float(ppo.obs_normalizer.std[0]) + float(ppo.obs_normalizer.mean[0])
+    torch.testing.assert_close(ppo.act_inference(far), ppo.act_inference(edge))
+    batch["observation"][0, 0, 0] = 1e6
+    stats = ppo.update(batch)
+    assert stats["obs_z_max"] > 1e4 and all(torch.isfinite(torch.tensor(list(stats.values()))))

@@ -1,0 +1,12 @@
+#!/bin/bash
+# single_one_step from 526 (GPU session 41) on rigid objects, goal carried, with insert_threshold and max_qvel (default);
+# $1 the side (/tmp/ab5/$1), the rest more overrides; T the time limit (s). Restore 526 first (docs/gpu.md)
+cd "$(dirname "$0")/../../.."
+export MUJOCO_GL=egl OMP_NUM_THREADS=1
+python -m demobot +task=single_one_step sim=mujoco sim.nthread=1 scene_file=.bench/train_single_one_step_rigid_scene.pkl \
+  train.processed=.bench/processed_single_one_step_smooth stage=train train.num_envs=128 train.iterations=100000 \
+  train.checkpoint_every=25 train.keep_checkpoints=2 train.export=false train.warm_start=.bench/p_single_rigid526.pt \
+  'plugins.modules=[plugins.lift_progress]' '+reward_term=[lift_progress,goal_coarse]' reward_term.lift_progress.height=0.05 \
+  env.lift_hold_s=0.25 ppo.bound_loss_coef=0.5 '+curriculum=[reach_rot_threshold,insert_threshold]' env.hold_squeeze=0.3 \
+  curriculum.goal_threshold.demote_at=0.2 curriculum.goal_threshold.promote_at=0.7 curriculum.goal_threshold.settle=11 \
+  curriculum.goal_threshold.min_iterations=11 train.time_limit_s=${T:-4800} hydra.run.dir=/tmp/ab5/$1 env.assembly_goal=hole ${@:2}
