@@ -81,6 +81,12 @@ class EnvConfig:
     # into the reach: the residual had taken the hand next to the handle while it had nothing to do
     # (docs/results/gpu_session39/). True: every robot's residual throughout (the report's)
     waiting_robot_residual: bool = True
+    # segment labels (e.g. [insert]) where every arm follows the prior alone (its residual zeroed; the hands keep
+    # theirs); None: the residual throughout (the report's). single_one_step's base is fixed, so the open-loop prior
+    # takes the peg to the hole: with 526's arm residual zeroed in the insert its mean got 23 of 33 randomized inserts
+    # under 4 cm and 17 with the peg's end within 2 mm of the hole's axis, with the residual 0 (on the rim, 24 mm off;
+    # docs/results/single_insert_session42/). Where the hole moves (sync, async) the prior does not know where it is
+    arm_on_prior: list | None = None
     sync_window_s: float = 0.5  # B_sync: both hands' goal events this close in time
     velocity_feedforward: bool = True  # qd_des = the demo's velocity (actuator model eq.); false: qd_des = 0
     cuda_graph: bool = False  # each step and masked reset replayed as one CUDA graph (CUDA only; step_graph.py)

@@ -154,10 +154,18 @@ class ResidualEnv(EnvBase):
         self.switch_offset.copy_(torch.where(blend, before - start, offset))
 
     def _idle_robots_zeroed(self, info) -> torch.Tensor | None:
-        """[S, nu]: 0 on the joints of each robot that is idle in segment s, else 1; None when no robot is ever
-        zeroed. Idle: its part is over (it acts in no segment from s on; env.finished_robot_residual=false) or has
-        not begun (it acts in no segment up to s; env.waiting_robot_residual=false)."""
-        if self.cfg.finished_robot_residual and self.cfg.waiting_robot_residual:
+        """[S, nu]: 0 on the joints of each robot that is idle in segment s, and on every arm's joints in the
+        segments of env.arm_on_prior, else 1; None when nothing is ever zeroed. Idle: its part is over (it acts in no
+        segment from s on; env.finished_robot_residual=false) or has not begun (it acts in no segment up to s;
+        env.waiting_robot_residual=false)."""
+        on_prior = self.cfg.arm_on_prior
+        if on_prior is not None:
+            labels = list(self.prior.labels)
+            unknown = [lb for lb in on_prior if lb not in labels]
+            if unknown or isinstance(on_prior, str):
+                raise ConfigError(f"env.arm_on_prior: {unknown or on_prior!r} not a list of task "
+                                  f"'{self.task.task_name}''s segments {labels}")
+        if self.cfg.finished_robot_residual and self.cfg.waiting_robot_residual and not on_prior:
             return None
         acting = self.subgoals.acting.int()  # [S, R]
         keep_r = torch.ones_like(acting)
@@ -168,6 +176,9 @@ class ResidualEnv(EnvBase):
         keep = torch.ones(self.prior.num_segments, self.nu, device=self.device)
         for r, robot in enumerate(info.robots):
             keep[:, torch.as_tensor(robot.actuator_ids, device=self.device)] = keep_r[:, r, None].float()
+        for lb in on_prior or []:
+            for robot in info.robots:
+                keep[self.prior.labels.index(lb), torch.as_tensor(robot.actuator_ids[:robot.n_arm], device=self.device)] = 0.0
         return keep
 
     def _check_segment_thresholds(self) -> None:
@@ -217,7 +228,7 @@ class ResidualEnv(EnvBase):
         """
         clip = self.cfg.residual_clip
         delta = residual if clip is None else residual.clamp(-clip, clip)
-        if self.residual_keep is not None:  # env.finished_robot_residual or env.waiting_robot_residual false
+        if self.residual_keep is not None:  # env.finished/waiting_robot_residual false, or env.arm_on_prior
             delta = delta * self.residual_keep[self.seg]
         a_demo = self.demo_action()
         wanted = a_demo + delta if self.squeeze is None else a_demo + delta + self.squeeze[self.seg]

@@ -532,6 +532,31 @@ def test_finished_robot_residual_false_puts_asyncs_left_arm_on_the_prior_after_t
     assert e.residual_keep[:5, left].eq(1).all() and e.residual_keep[5:, left].eq(0).all() and e.residual_keep[:, right].eq(1).all()
 
 
+def test_arm_on_prior_zeroes_every_arms_residual_in_the_named_segments_and_keeps_the_hands(async_processed):
+    """env.arm_on_prior=[insert] on async: in the insert (10) both arms' joint targets are the prior's whatever the
+    residual, the hands keep theirs; every other segment keeps every residual. A label the task lacks is a one-line
+    error naming the setting."""
+    from demobot.errors import ConfigError
+
+    base = ("+task=async", "sim=mujoco", "reset.pos_noise=0", "reset.rot_noise=0")
+    e = make_env(compose_config(*base, "env.arm_on_prior=[insert]"), 2, async_processed)
+    arms = torch.cat([torch.as_tensor(r.actuator_ids[:r.n_arm]) for r in e.sim.info.robots])
+    hands = torch.cat([torch.as_tensor(r.actuator_ids[r.n_arm:]) for r in e.sim.info.robots])
+    ins = e.prior.labels.index("insert")
+    assert e.residual_keep[ins, arms].eq(0).all() and e.residual_keep[ins, hands].eq(1).all()
+    assert e.residual_keep[:ins].eq(1).all()
+    e.reset()
+    e.seg.copy_(torch.tensor([ins - 1, ins]))
+    e.seg_t.zero_()
+    target, _ = e.targets_and_velocity(torch.full((2, e.nu), 0.1))
+    delta = target - e.demo_action().clamp(e.q_lo, e.q_hi)
+    free = e.demo_action() + 0.1 < e.q_hi
+    assert torch.allclose(delta[1, arms], torch.zeros(len(arms)), atol=1e-6)
+    assert free[0, arms].sum() >= 10 and torch.allclose(delta[0, arms][free[0, arms]], torch.tensor(0.1), atol=1e-5)
+    with pytest.raises(ConfigError, match="env.arm_on_prior"):
+        make_env(compose_config(*base, "env.arm_on_prior=[inserting]"), 1, async_processed)
+
+
 def test_waiting_robot_residual_false_puts_asyncs_right_arm_on_the_prior_until_the_handles_reach(async_processed):
     """env.waiting_robot_residual=false on async: the right robot acts from reach_handle (5) on and in no segment
     before, so in the base's segments 0-4 its joints' targets are the prior's whatever the residual; the left

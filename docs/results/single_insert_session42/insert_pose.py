@@ -8,7 +8,7 @@ RewardContext.d_goal_in_partner, mm), the tilt they make over the peg's length (
 still is from its goal along the axis (mm, the depth left), and what presses on the hole object then (N); and the same offsets at the insert's first step, where the
 align left the peg.
 
-    [W=32] [SAMPLE=0] [DELTA_GOAL=<m>] [INSERT_GOAL=0.002] python docs/results/single_insert_session42/insert_pose.py <checkpoint.pt> [overrides]
+    [W=32] [SAMPLE=0] [DELTA_GOAL=<m>] [INSERT_GOAL=0.002] [ZERO_ARM=1 [ARM_SCALE=0]] python docs/results/single_insert_session42/insert_pose.py <checkpoint.pt> [overrides]
 """
 import math
 import os
@@ -21,7 +21,7 @@ import torch
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "sync_lift_session15"))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "sync_drift_session31"))
 from drift import contact_forces  # noqa: E402
-from policy_io import first_episodes, first_subgoals, load_policy, sync_env  # noqa: E402
+from policy_io import arms_zeroed, first_episodes, first_subgoals, gated, load_policy, sync_env  # noqa: E402
 
 from demobot.envs.rewards import pair_context  # noqa: E402
 from demobot.utils.rotations import quat_apply  # noqa: E402
@@ -43,6 +43,9 @@ def main() -> None:
             cur.delta = float(os.environ.get("INSERT_GOAL", "0.002"))
     labels = [s.label for s in env.task.segments]
     ins = labels.index("insert")
+    if os.environ.get("ZERO_ARM"):  # the arm's residual scaled by ARM_SCALE (0: the arm on the prior) in the insert
+        keep = arms_zeroed(env, env.sim.info.robots, float(os.environ.get("ARM_SCALE", "0")))
+        act = gated(act, env, lambda seg: seg == ins, keep)
     p = next(i for i, (_, o) in enumerate(env.subgoals.pairs) if o == env.assembly_frame[0])
     robot, peg = env.subgoals.pairs[p]
     _, hole, ids = env.assembly_frame
