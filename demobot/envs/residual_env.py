@@ -514,7 +514,7 @@ class EpisodeStats:
         self._start, self._n = (self._start + self._n) % self.capacity, 0
         self._finished: list[dict] = []
 
-    def step(self, reward, parts, fault, overflow, nan, seg, seg_ok, seg_fail, blowup=None, speed=None):
+    def step(self, reward, parts, fault, overflow, nan, seg, seg_ok, seg_fail, blowup, speed):
         self.seg_ok.index_add_(0, seg, seg_ok.float())
         self.seg_fail.index_add_(0, seg, seg_fail.float())
         self.reward += reward.sum()
@@ -523,10 +523,8 @@ class EpisodeStats:
         self.faults += fault.sum()
         self.overflow += overflow.sum()
         self.nan += nan.sum()
-        if blowup is not None:
-            self.blowup += blowup.sum()
-        if speed is not None:
-            self.max_qvel.copy_(torch.maximum(self.max_qvel, speed.nan_to_num(0.0, 0.0, 0.0).amax()))
+        self.blowup += blowup.sum()
+        self.max_qvel.copy_(torch.maximum(self.max_qvel, speed.nan_to_num(0.0, 0.0, 0.0).amax()))
 
     def episodes(self, done, subgoals, start, success, ret, length, dropped, timeout):
         """Write this step's outcome of every world and its done mask into the ring's next row."""

@@ -59,7 +59,7 @@ def pair_rewards(env, rd, pq, seg, thresholds: dict, events: dict) -> tuple[torc
     parts: dict[str, torch.Tensor] = {k: torch.zeros(env.n, device=env.device) for k in env.c.rewards.terms}
     asm = env.assembly_frame
     path = None  # where the demo's palm is now, for a term that scores the way to the grasp (reach_path)
-    if any(getattr(t, "uses_reach_path", False) for t in env.c.rewards.terms.values()):
+    if env.c.rewards.uses_reach_path:
         path = sg.reach_path_targets(rd, seg, env._clock(), env.cfg.temporal_segments)
     for p, (robot, obj) in enumerate(sg.pairs):
         frames = {}

@@ -28,11 +28,11 @@ class RewardContext:
     # [N,3] where the palm should be to grasp (the env's: the demo's palm at the keyframe, carried with the
     # object); None = the object's centre of mass
     reach_target: torch.Tensor | None = None
-    # [N,3,3] in the peg's context of a task with an assembly (task.assembly: peg, hole): three of the hole
-    # object's keypoints that span its frame, now and at the sub-goal; None for every other pair
     # [N,3] where the demo's palm is at this step of the segment, carried with the object (SubGoals.reach_path_targets);
     # None: not computed (no term asks for it, or no env)
     reach_path_target: torch.Tensor | None = None
+    # [N,3,3] in the peg's context of a task with an assembly (task.assembly: peg, hole): three of the hole
+    # object's keypoints that span its frame, now and at the sub-goal; None for every other pair
     partner_frame: torch.Tensor | None = None
     partner_goal_frame: torch.Tensor | None = None
 
@@ -105,6 +105,8 @@ class RewardManager:
         if not terms:
             raise ConfigError("reward_term: no reward terms configured")
         self.terms = dict(terms)
+        # a term scores the palm against the demo's path (reach_path): the env computes that target only then
+        self.uses_reach_path = any(getattr(t, "uses_reach_path", False) for t in self.terms.values())
 
     def __call__(self, ctx: RewardContext) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         parts = {name: term(ctx) for name, term in self.terms.items()}

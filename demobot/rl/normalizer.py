@@ -43,12 +43,15 @@ class EmpiricalNormalizer(nn.Module):
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         """``x`` [..., F] -> normalised [..., F] (clamped to +-clip)."""
-        z = (x - self.mean) / torch.sqrt(self.var + self.eps)
+        z = self._z(x)
         return z if self.clip == float("inf") else z.clamp(-self.clip, self.clip)
 
     def z_max(self, x: torch.Tensor) -> torch.Tensor:
         """[] the largest |normalised| component of ``x`` [..., F] before any clamp (a device scalar)."""
-        return ((x - self.mean) / torch.sqrt(self.var + self.eps)).abs().amax()
+        return self._z(x).abs().amax()
+
+    def _z(self, x: torch.Tensor) -> torch.Tensor:
+        return (x - self.mean) / torch.sqrt(self.var + self.eps)
 
     def inverse(self, y: torch.Tensor) -> torch.Tensor:
         """Normalised ``y`` [..., F] -> ``y * sqrt(var + eps) + mean`` [..., F] (exact inverse of forward)."""
