@@ -84,18 +84,18 @@ class SubGoals:
         self.acting = acting.to(device)
         self.table_top = float(info.table_top)
         self.prior = prior
-        # [S, P, 3] the demo's palm at each keyframe in its object's frame (world axes if axis-symmetric)
         stage = prior.seg_stage.cpu()
         moved = torch.cumsum((active & (stage != REACH)[:, None]).long(), 0) > 0  # [S, P] moved by segment i's end
         untouched = torch.cat([torch.ones(1, P, dtype=torch.bool), ~moved[:-1]])  # [S, P] not moved before i
         # at segment i's keyframe (its end) an object that segment i moved is where the demo has it then: a lift's
         # target taken from the object's initial pose put the palm the demo's lift height (10 cm on sync) above
-        # the grasp wherever the object was, and r_reach pulled the hand off the object (learning_log session 24)
-        offset, quat = demo_reach_poses(scene, prior, self.pairs, ~moved)
-        self.reach_offset, self.reach_quat = offset.to(device), quat.to(device)
-        # [T, P, 3] the demo's palm at every frame relative to its object, as reach_offset is at the keyframes
-        # (the reach_path reward's target: reach_path_targets)
-        self.palm_path = demo_palm_path(scene, prior, self.pairs, ~moved).to(device)
+        # the grasp wherever the object was, and r_reach pulled the hand off the object (learning_log session 24).
+        # [T, P, 3] the demo's palm at every frame in its object's frame (world axes if axis-symmetric): the
+        # reach_path reward's target (reach_path_targets); at the keyframes, [S, P, 3] and [S, P, 4], the reach target
+        path, path_quat = demo_palm_path(scene, prior, self.pairs, ~moved)
+        keyframe = prior.seg_end.cpu()
+        self.reach_offset, self.reach_quat = path[keyframe].to(device), path_quat[keyframe].to(device)
+        self.palm_path = path.to(device)
         self.symmetric = [info.object(o).axis_symmetric for _, o in self.pairs]
         # [P] indices into each pair's object surface points that r_grasp measures to (env.grasp_region);
         # None: all of them
@@ -232,53 +232,34 @@ def _object_pose(d, o, untouched: bool) -> tuple[np.ndarray, np.ndarray]:
     return pos, rot
 
 
-def demo_reach_poses(scene, prior: MotionPrior, pairs, untouched: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-    """([S, P, 3], [S, P, 4] wxyz) the demo's palm at each segment's keyframe relative to its object's
-    origin, and its orientation (kinematics only): in the object's frame, or in world axes for an
-    axis-symmetric object.
+def demo_palm_path(scene, prior: MotionPrior, pairs, untouched: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """([T, P, 3], [T, P, 4] wxyz) the demo's palm at every frame relative to its object's origin, and its
+    orientation (kinematics only): in the object's frame, or in world axes for an axis-symmetric object. At the
+    keyframes (``prior.seg_end``) these are the reach targets.
 
-    ``untouched`` [S, P]: the object has not been moved by segment i's keyframe, so it stands at its initial pose
-    of the scene, which the offset is taken from: the demo's estimate of it at the keyframe is off by the
-    object estimator's error, largest where the closing hand occludes it (23 mm on single_one_step's peg,
-    more than delta_reach), while the prior's hand went where the person's went.
+    ``untouched`` [S, P]: the object has not been moved by segment i's keyframe, so in segment i's frames it stands
+    at its initial pose of the scene, which the offset is taken from: the demo's estimate of it is off by the
+    object estimator's error, largest where the closing hand occludes it (23 mm on single_one_step's peg, more
+    than delta_reach), while the prior's hand went where the person's went.
     """
     info = scene.info
     d = mujoco.MjData(scene.model)
-    out = torch.zeros(prior.num_segments, len(pairs), 3)
-    quat = torch.zeros(prior.num_segments, len(pairs), 4)
-    for i in range(prior.num_segments):
-        _pose_demo_keyframe(scene, d, prior, int(prior.seg_end[i]))
-        for p, (r, obj) in enumerate(pairs):
-            o = info.object(obj)
-            pos, rot = _object_pose(d, o, bool(untouched[i, p]))
-            palm = info.robots[r].palm_body
-            offset, palm_rot = d.xpos[palm] - pos, d.xmat[palm].reshape(3, 3)
-            if not o.axis_symmetric:
-                offset, palm_rot = rot.T @ offset, rot.T @ palm_rot
-            q = np.zeros(4)
-            mujoco.mju_mat2Quat(q, np.ascontiguousarray(palm_rot).reshape(9))
-            out[i, p], quat[i, p] = torch.as_tensor(offset), torch.as_tensor(q)
-    return out, quat
-
-
-def demo_palm_path(scene, prior: MotionPrior, pairs, untouched: torch.Tensor) -> torch.Tensor:
-    """[T, P, 3] the demo's palm at every frame relative to its object's origin (kinematics only), as
-    :func:`demo_reach_poses` gives it at the keyframes: in the object's frame (world axes for an axis-symmetric
-    object), from the object's initial pose in the segments that have not moved it by their end (``untouched``
-    [S, P], as there: a reach's object stands still)."""
-    info = scene.info
-    d = mujoco.MjData(scene.model)
     T = prior.q.shape[0]
-    out = torch.zeros(T, len(pairs), 3)
+    out, quat = torch.zeros(T, len(pairs), 3), torch.zeros(T, len(pairs), 4)
     seg_of = torch.bucketize(torch.arange(T), prior.seg_end.cpu()).clamp(max=prior.num_segments - 1)  # [T]
+    q = np.zeros(4)
     for f in range(T):
         _pose_demo_keyframe(scene, d, prior, f)
         for p, (r, obj) in enumerate(pairs):
             o = info.object(obj)
             pos, rot = _object_pose(d, o, bool(untouched[seg_of[f], p]))
-            offset = d.xpos[info.robots[r].palm_body] - pos
-            out[f, p] = torch.as_tensor(offset if o.axis_symmetric else rot.T @ offset)
-    return out
+            palm = info.robots[r].palm_body
+            offset, palm_rot = d.xpos[palm] - pos, d.xmat[palm].reshape(3, 3)
+            if not o.axis_symmetric:
+                offset, palm_rot = rot.T @ offset, rot.T @ palm_rot
+            mujoco.mju_mat2Quat(q, np.ascontiguousarray(palm_rot).reshape(9))
+            out[f, p], quat[f, p] = torch.as_tensor(offset), torch.as_tensor(q)
+    return out, quat
 
 
 def demo_grasp_points(scene, prior: MotionPrior, pairs, untouched: torch.Tensor, stage: torch.Tensor,
