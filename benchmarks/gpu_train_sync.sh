@@ -53,7 +53,9 @@ python3 -m demobot "${common[@]}" stage=train train.num_envs="$N" train.iteratio
   hydra.run.dir="$R/train$PHASE" 2>&1 | tail -5
 kill "$packer" 2>/dev/null; wait "$packer" 2>/dev/null
 pack
-ck=$(ls "$R"/train$PHASE/checkpoints/*.pt | tail -1)
+ck=$(ls "$R"/train$PHASE/checkpoints/*.pt 2>/dev/null | tail -1)
+# a training that failed (a config error, say) left no checkpoint: say so once, instead of an eval's traceback each
+[ -n "$ck" ] || { echo "no checkpoint under $R/train$PHASE: the training failed (its error is above)" >&2; exit 1; }
 # the full checkpoint (reset buffers of every world) is over the 16 MB a call brings back; its policy is not,
 # and it is what a later phase on another machine (WARM=) or in another session goes on from
 python3 scripts/policy_checkpoint.py "$ck" "${OUT:-/tmp/out}/policy_phase${PHASE}_$(basename "$ck")"
