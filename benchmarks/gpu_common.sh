@@ -34,7 +34,9 @@ source_hash() {
 # does not install and untar twice).
 prepare_gpu_run() {
   mkdir -p "$1"
-  nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$1/card.txt"
+  # (a CPU check of a script, SIM=mujoco DEVICE=cpu, has no nvidia-smi)
+  nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$1/card.txt" 2>/dev/null \
+    || echo "no GPU: nvidia-smi not found" > "$1/card.txt"
   git log -1 --format='%H %cd' > "$1/commit.txt" 2>/dev/null || true
   # the device's copy of .git can be older than the files it runs (session 9): the sources' hash, which
   # `source_hash` gives here too, is what names the code

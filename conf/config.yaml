@@ -51,6 +51,7 @@ env:                  # the residual-RL environment (demobot/envs/config.py)
   finished_robot_residual: true  # false: a robot done with its part (async's left arm after the release) follows the prior alone
   waiting_robot_residual: true   # false: a robot whose part has not begun (async's right arm in the base's part) follows the prior alone
   arm_on_prior: null             # segment labels (e.g. [insert]) where every arm follows the prior alone, the hands keep their residual
+  reach_twist_free: null         # axis-symmetric objects (e.g. [peg]) whose reach checks the palm's rotation without its twist about their axis
   sync_window_s: 0.5  # B_sync window w
   velocity_feedforward: true  # the actuator's qd_des = the demo's velocity (false: 0, the arms lag the prior)
   cuda_graph: false   # each env step and masked reset replayed as one CUDA graph (CUDA + mujoco_warp; demobot/envs/step_graph.py)

@@ -27,7 +27,9 @@ mkdir -p .bench
 # the alignment before its orientation smoothing (demobot/hands/alignment.py, smooth_orientation);
 # .bench/processed_<task>_smooth: the same demo with the alignment's defaults since session 31
 LEGACY_ALIGN="alignment.smooth_orientation=false"
-for task in ${TASKS:-sync}; do
+# sync always: the physics rows' scene and the kernel cache below are built from its scene and demo (TASKS="async"
+# alone once stopped at the copy of .bench/sync_scene.pkl, before the cache)
+for task in $(echo sync ${TASKS:-} | tr ' ' '\n' | awk 'NF && !seen[$0]++'); do
   if [ ! -f ".bench/train_${task}_scene.pkl" ]; then
     python3 benchmarks/sim_throughput.py --task "$task" --export-scene ".bench/train_${task}_scene.pkl"
   fi

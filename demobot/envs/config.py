@@ -87,6 +87,12 @@ class EnvConfig:
     # under 4 cm and 17 with the peg's end within 2 mm of the hole's axis, with the residual 0 (on the rim, 24 mm off;
     # docs/results/single_insert_session42/). Where the hole moves (sync, async) the prior does not know where it is
     arm_on_prior: list | None = None
+    # object names (axis-symmetric ones) whose reach checks the palm's orientation without its twist about the
+    # object's axis (delta_reach_rot, and the reach bonus it gates); None: the full rotation (the report's). An
+    # upright peg is grasped alike from any side, and 526's reach failed in 29 of 64 randomized CPU trials, 9 of
+    # them reachable within the residual's clip only without the twist (docs/results/single_reach_session43/).
+    # Not for async's handle: its cross bar is not symmetric, though its keypoints lie on the shaft
+    reach_twist_free: list | None = None
     sync_window_s: float = 0.5  # B_sync: both hands' goal events this close in time
     velocity_feedforward: bool = True  # qd_des = the demo's velocity (actuator model eq.); false: qd_des = 0
     cuda_graph: bool = False  # each step and masked reset replayed as one CUDA graph (CUDA only; step_graph.py)

@@ -51,7 +51,7 @@ class ResidualEnv(EnvBase):
         if cfg.assembly_goal == "hole" and self.assembly_frame is None:
             raise ConfigError(f"env.assembly_goal=hole: task '{self.task.task_name}' has no task.assembly (peg, hole)")
         self.subgoals = SubGoals(self.task, comps.scene, self.prior, dev, cfg.grasp_region,
-                                 self.assembly_frame if cfg.assembly_goal == "hole" else None)
+                                 self.assembly_frame if cfg.assembly_goal == "hole" else None, cfg.reach_twist_free)
         self.dt = cfg.decimation * float(sim.model.opt.timestep)
         S = self.prior.num_segments
         self.seg_duration = self.prior.seg_duration.to(dev)  # [S] s; computed once, read every step

@@ -62,9 +62,10 @@ class HoleGoal(NamedTuple):
 
 class SubGoals:
     def __init__(self, task: TaskSpec, scene, prior: MotionPrior, device, grasp_region: float | None = None,
-                 hole_frame: tuple | None = None):
+                 hole_frame: tuple | None = None, twist_free: list | None = None):
         """``hole_frame``: (peg, hole, ids) of ``assembly_frame`` to carry the peg's goal with the hole object
-        (env.assembly_goal=hole); None: every goal is the demo's keypoints."""
+        (env.assembly_goal=hole); None: every goal is the demo's keypoints. ``twist_free``: names of axis-symmetric
+        objects whose reach rotation ignores the palm's twist about the object's axis (env.reach_twist_free)."""
         info = scene.info
         robots = [r.name for r in info.robots]
         self.pairs = [(robots.index(task.hands[o.name]), o.name) for o in info.objects if task.hands.get(o.name)]
@@ -97,6 +98,7 @@ class SubGoals:
         self.reach_offset, self.reach_quat = path[keyframe].to(device), path_quat[keyframe].to(device)
         self.palm_path = path.to(device)
         self.symmetric = [info.object(o).axis_symmetric for _, o in self.pairs]
+        self.twist_free = _twist_free(twist_free, self.pairs, self.symmetric)
         # [P] indices into each pair's object surface points that r_grasp measures to (env.grasp_region);
         # None: all of them
         self.grasp_points = [None if ix is None else torch.as_tensor(ix, dtype=torch.long, device=device) for ix in
@@ -149,6 +151,14 @@ class SubGoals:
             target = self.reach_quat[seg, p]  # [N, 4]
             if not self.symmetric[p]:
                 target = quat_mul(r.quat[obj], target)
+            if self.twist_free[p]:
+                # the angle between the object's axis seen from the palm and seen from the target orientation: the
+                # rotation left once any turn about that axis is taken out (the keypoints lie on the axis)
+                axis = torch.nn.functional.normalize(r.kp[obj][:, -1] - r.kp[obj][:, 0], dim=-1)  # [N, 3] world
+                seen = quat_apply(_conj(palm[:, p]), axis)
+                wanted = quat_apply(_conj(target), axis)
+                err.append(torch.arccos((seen * wanted).sum(-1).clamp(-1.0, 1.0)))
+                continue
             err.append(2 * torch.arccos((palm[:, p] * target).sum(-1).abs().clamp(max=1.0)))
         return torch.stack(err, 1)
 
@@ -220,6 +230,25 @@ def _pose_demo_keyframe(scene, d, prior: MotionPrior, frame: int) -> None:
     q = prior.q[frame].double().cpu().numpy()
     d.qpos[:] = scene.info.posture_qpos(q, {n: T[frame] for n, T in prior.object_poses.items()})
     mujoco.mj_kinematics(scene.model, d)
+
+
+def _conj(q: torch.Tensor) -> torch.Tensor:
+    """The conjugate of unit quaternions ``q`` [..., 4] wxyz (their inverse rotation)."""
+    return q * q.new_tensor([1.0, -1.0, -1.0, -1.0])
+
+
+def _twist_free(names: list | None, pairs, symmetric: list[bool]) -> list[bool]:
+    """[P] bool: env.reach_twist_free's objects among the pairs; a name that is no pair's object, or one that is not
+    axis-symmetric, is a config error."""
+    if names is None:
+        return [False] * len(pairs)
+    objects = [o for _, o in pairs]
+    if isinstance(names, str) or any(n not in objects for n in names):
+        raise ConfigError(f"env.reach_twist_free: {names!r} not a list of the task's handled objects {objects}")
+    bad = [n for n in names if not symmetric[objects.index(n)]]
+    if bad:
+        raise ConfigError(f"env.reach_twist_free: {bad} not axis-symmetric (the twist about an axis needs one)")
+    return [o in names for o in objects]
 
 
 def _object_pose(d, o, untouched: bool) -> tuple[np.ndarray, np.ndarray]:

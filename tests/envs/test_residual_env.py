@@ -639,3 +639,37 @@ def test_goal_relative_scores_the_peg_against_the_base_in_syncs_goal_segments(sy
     assert term.value(ctx).tolist() == [0.0, 0.0]
     # a task without an assembly frames nothing
     assert assembly_frame(type("T", (), {"assembly": {}, "task_name": "t"})(), e.sim.info) is None
+
+
+def test_reach_twist_free_ignores_the_palms_turn_about_the_pegs_axis(sync_processed):
+    """env.reach_twist_free=[peg]: the palm at the reach target turned 40 deg about the upright peg's axis has no
+    reach rotation error (the full rotation's is 40 deg); tilted 20 deg about a horizontal axis it keeps 20 deg."""
+    import math
+
+    from demobot.errors import ConfigError
+    from demobot.utils.rotations import quat_mul
+
+    full, free = env_for(sync_processed, n=1), env_for(sync_processed, "env.reach_twist_free=[peg]", n=1)
+    free.reset()
+    rd = free.reader.read()
+    p = [i for i, (_, o) in enumerate(free.subgoals.pairs) if o == "peg"][0]
+    seg = torch.zeros(1, dtype=torch.long)
+    target = free.subgoals.reach_quat[0, p].view(1, 4)  # world axes: the peg is axis-symmetric
+    axis = torch.nn.functional.normalize(rd.kp["peg"][:, -1] - rd.kp["peg"][:, 0], dim=-1)[0]
+    assert float(axis[2]) > 0.999  # the peg stands upright at s0
+
+    def about(ax, deg):
+        h = math.radians(deg) / 2
+        return torch.tensor([[math.cos(h), *(math.sin(h) * torch.as_tensor(ax, dtype=torch.float32)).tolist()]])
+
+    for turn, want_free, want_full in ((about(axis, 40.0), 0.0, 40.0), (about([1.0, 0.0, 0.0], 20.0), 20.0, 20.0)):
+        palm = rd.palm_quat.clone()
+        palm[:, free.subgoals.pairs[p][0]] = quat_mul(turn, target)  # turned in world axes
+        from dataclasses import replace
+        turned = replace(rd, palm_quat=palm)
+        assert math.degrees(float(free.subgoals.reach_rotation_errors(turned, seg)[0, p])) == pytest.approx(want_free, abs=0.05)
+        assert math.degrees(float(full.subgoals.reach_rotation_errors(turned, seg)[0, p])) == pytest.approx(want_full, abs=0.05)
+    with pytest.raises(ConfigError, match="not axis-symmetric"):
+        env_for(sync_processed, "env.reach_twist_free=[base]", n=1)
+    with pytest.raises(ConfigError, match="reach_twist_free"):
+        env_for(sync_processed, "env.reach_twist_free=[cup]", n=1)
