@@ -41,10 +41,12 @@ prepare_gpu_run() {
   # the device's copy of .git can be older than the files it runs (session 9): the sources' hash, which
   # `source_hash` gives here too, is what names the code
   echo "source_hash $(source_hash)" >> "$1/commit.txt"
-  [ -e /tmp/.demobot_gpu_prepared ] && return 0
+  # the once-per-machine mark (GPU_PREPARED_MARK: a test's own, so a run here does not mark this machine prepared)
+  local mark=${GPU_PREPARED_MARK:-/tmp/.demobot_gpu_prepared}
+  [ -e "$mark" ] && return 0
   python3 -m pip install -q --no-index --no-deps --target /tmp/site .whl/s3/*.whl
   restore_warp_cache
-  touch /tmp/.demobot_gpu_prepared
+  touch "$mark"
 }
 
 # physics_rows SECONDS WORLDS: issue 2's physics-only rows on the primitive-collider sync scene, mujoco_warp

@@ -645,6 +645,7 @@ def test_reach_twist_free_ignores_the_palms_turn_about_the_pegs_axis(sync_proces
     """env.reach_twist_free=[peg]: the palm at the reach target turned 40 deg about the upright peg's axis has no
     reach rotation error (the full rotation's is 40 deg); tilted 20 deg about a horizontal axis it keeps 20 deg."""
     import math
+    from dataclasses import replace
 
     from demobot.errors import ConfigError
     from demobot.utils.rotations import quat_mul
@@ -665,7 +666,6 @@ def test_reach_twist_free_ignores_the_palms_turn_about_the_pegs_axis(sync_proces
     for turn, want_free, want_full in ((about(axis, 40.0), 0.0, 40.0), (about([1.0, 0.0, 0.0], 20.0), 20.0, 20.0)):
         palm = rd.palm_quat.clone()
         palm[:, free.subgoals.pairs[p][0]] = quat_mul(turn, target)  # turned in world axes
-        from dataclasses import replace
         turned = replace(rd, palm_quat=palm)
         assert math.degrees(float(free.subgoals.reach_rotation_errors(turned, seg)[0, p])) == pytest.approx(want_free, abs=0.05)
         assert math.degrees(float(full.subgoals.reach_rotation_errors(turned, seg)[0, p])) == pytest.approx(want_full, abs=0.05)

@@ -28,7 +28,8 @@ def _root(tmp_path: Path) -> tuple[Path, dict]:
     (bin_dir / "python3").write_text(FAKE_PYTHON)
     (bin_dir / "python3").chmod(0o755)
     env = {**os.environ, "PATH": f"{bin_dir}:{os.environ['PATH']}", "OUT": str(tmp_path / "out"),
-           "RUNS_DIR": str(tmp_path / "runs"), "SIM": "mujoco", "DEVICE": "cpu"}
+           "RUNS_DIR": str(tmp_path / "runs"), "SIM": "mujoco", "DEVICE": "cpu",
+           "GPU_PREPARED_MARK": str(tmp_path / "prepared")}
     (tmp_path / "out").mkdir()
     return root, env
 
@@ -46,6 +47,7 @@ def test_every_side_runs_with_its_overrides_and_comes_back(tmp_path):
         assert f"eval.checkpoint={(root / 'policy.pt').resolve()}" in args
     assert "env.arm_on_prior=[insert]" in arm and "eval.thresholds=trained" in arm
     assert "env.arm_on_prior=[insert]" not in plain
+    assert (tmp_path / "prepared").exists()  # the mark is the test's, not this machine's
     with tarfile.open(out / "evals.tgz") as t:
         assert {"./plain/args.txt", "./arm/eval.md", "./card.txt"} <= set(t.getnames())
 
